@@ -1,0 +1,415 @@
+:- module(continuouspop,
+          [ continuouspop_init/2,       % +Domain, +Options
+            continuouspop/2,            % +Plan, +DepthBound
+            remove_flaw/4,              % +Plan0, +DepthBound, -Plan, -Action
+            remove_flaw/5,              % +Plan0, +DepthBound, -Plan, -Action, -Outcome
+            update_effects/1,           % +Percepts
+            add_goals/1,                % +Goals
+            holds/2,                    % ?Fluent, ?Time
+            empty_plan/1,               % -Plan
+            add_new_goals/2,            % +Plan0, -Plan
+            remove_unsupported_links/2, % +Plan0, -Plan
+            remove_redundant_actions/2, % +Plan0, -Plan
+            solve_open_preconditions/3, % +Plan0, +DepthBound, -Plan
+            solve_open_preconditions/4, % +Plan0, +DepthBound, -Plan, +Options
+            unexecuted_action/3,        % +Plan0, -Plan, -Action
+            remove_historical_goals/2,  % +Plan0, -Plan
+            plan_goals/2,               % +Plan, -Goals
+            current_state/1             % -State
+          ]).
+:- use_module(pop, [pop_search/5, plan_actions/2, initial_plan/2]).
+:- use_module(library(apply), [maplist/2, maplist/3, exclude/3, partition/4]).
+:- use_module(library(lists), [member/2, append/3, select/3]).
+:- use_module(library(option), [option/2, option/3]).
+:- use_module(library(error), [must_be/2, existence_error/2]).
+:- use_module(library(debug), [debug/3]).
+:- use_module(library(yall), [(>>)/2, (>>)/3]).
+
+/** <module> Continuous partial-order planning: the paper's loop
+
+Russell & Norvig's CONTINUOUS-POP-AGENT as Moya & Vaucheret's framework
+has it: the planner never finishes.  Each cycle it takes the newest
+perception as the effects of Start (update_effects/1) and repairs its plan
+with remove_flaw/4, whose steps are the paper's, each its own predicate,
+in this order:
+
+  1. add_new_goals/2: goals given at run time (add_goals/1) and, when the
+     plan has no goal left, goals from the goal source;
+  2. remove_unsupported_links/2: a link from Start whose fluent no longer
+     holds is removed and its condition is open again;
+  3. remove_redundant_actions/2: a link whose fluent Start now supplies is
+     extended to Start; an action that then supplies nothing is dropped;
+     repeated until nothing changes (dropping one action can leave those
+     that supplied it with nothing);
+  4. solve_open_preconditions/3: pop.pl's search completes the plan
+     within the depth bound;
+  5. unexecuted_action/3: an action whose preconditions all hold in Start
+     and that only Start precedes leaves the plan and is the answer; its
+     links now start at Start, so if it fails, step 2 notices next cycle;
+     otherwise the answer is `noop`;
+  6. remove_historical_goals/2: once every goal holds and no action is
+     left, the goals are history and are removed, so step 1 fetches new
+     ones.
+
+If the repair fails (step 4 finds no plan within the bound and budget)
+the answer is `noop` and the plan returned is a fresh one holding only
+the goals, so the next cycle plans from the state it then perceives.
+
+remove_flaw/4 is pure with respect to the plan term: the plan goes in and
+out as an argument, and a test or a top-level query can step it by hand.
+What it reads besides the plan is per thread, so several planners run
+in one process: the beliefs holds/2 (thread_local, `holds(Fluent, init)`
+for each atom of the newest perception), and the *planner setting* that
+continuouspop_init/2 records for the calling thread: the domain module,
+the goal source, and the search options.  The domain and the goal source
+are known to remove_flaw/4 only through that thread-local setting.
+*/
+
+:- meta_predicate
+    continuouspop_init(+, :).
+
+:- thread_local
+    holds/2,
+    setting/2,
+    pending_goal/1.
+
+%!  holds(?Fluent, ?Time) is nondet.
+%
+%   The beliefs of the calling thread's planner: `holds(P, init)` for
+%   each atom P of the newest perception (the effects of Start).
+
+%!  continuouspop_init(+Domain, +Options) is det.
+%
+%   Set the calling thread's planner up: the domain module and
+%
+%     - goals(+Goals): goals to pursue first (default none);
+%     - goal_source(:Closure): call(Closure, Goals) gives new goals when
+%       the plan has none left; it may fail (no goals now) or throw (the
+%       error is logged and treated as no goals);
+%     - max_nodes(+N), time_limit(+Seconds): the search budget of each
+%       solve_open_preconditions (default 2000 nodes, no time limit);
+%     - perceive(:Closure): for continuouspop/2, call(Closure, Percepts)
+%       gives the next perception; it fails to end the loop;
+%     - execute(:Closure): for continuouspop/2, call(Closure, Action,
+%       Plan, Outcome) carries the action out (and may publish the plan;
+%       Outcome as remove_flaw/5).
+%
+%   Beliefs and pending goals are cleared.
+%
+%   @error existence_error(module, Domain) if Domain is not loaded.
+
+continuouspop_init(Domain, M:Options) :-
+    must_be(atom, Domain),
+    (   current_module(Domain)
+    ->  true
+    ;   existence_error(module, Domain)
+    ),
+    must_be(list, Options),
+    retractall(setting(_, _)),
+    retractall(holds(_, _)),
+    retractall(pending_goal(_)),
+    assertz(setting(domain, Domain)),
+    option(goals(Goals), Options, []),
+    must_be(list, Goals),
+    add_goals(Goals),
+    (   option(goal_source(Source), Options)
+    ->  assertz(setting(goal_source, M:Source))
+    ;   true
+    ),
+    option(max_nodes(MaxNodes), Options, 2000),
+    (   option(time_limit(TimeLimit), Options)
+    ->  SearchOptions = [max_nodes(MaxNodes), time_limit(TimeLimit)]
+    ;   SearchOptions = [max_nodes(MaxNodes)]
+    ),
+    assertz(setting(search_options, SearchOptions)),
+    forall(( member(Hook, [perceive, execute]),
+             Term =.. [Hook, Closure],
+             option(Term, Options)
+           ),
+           assertz(setting(Hook, M:Closure))).
+
+setting_value(Name, Value) :-
+    (   setting(Name, Value0)
+    ->  Value = Value0
+    ;   existence_error(continuouspop_setting, Name)
+    ).
+
+%!  continuouspop(+Plan, +DB) is det.
+%
+%   The paper's loop: get the perception, update_effects/1, remove_flaw/4,
+%   execute the action, again with the repaired plan; until the
+%   perceive closure of continuouspop_init/2 fails.
+
+continuouspop(Plan0, DB) :-
+    setting_value(perceive, Perceive),
+    setting_value(execute, Execute),
+    (   call(Perceive, Percepts)
+    ->  update_effects(Percepts),
+        remove_flaw(Plan0, DB, Plan, Action, Outcome),
+        call(Execute, Action, Plan, Outcome),
+        continuouspop(Plan, DB)
+    ;   true
+    ).
+
+%!  empty_plan(-Plan) is det.
+%
+%   The plan with no step, link or goal.
+
+empty_plan(plan([], [], [], [], [])).
+
+%!  update_effects(+Percepts) is det.
+%
+%   The beliefs become Percepts: the effects of Start are the perceived
+%   state, a list of ground atoms.
+%
+%   @error type_error(list, Percepts), or instantiation_error /
+%   type_error(callable, Atom) for an atom that is not ground and callable.
+
+update_effects(Percepts) :-
+    must_be(list, Percepts),
+    maplist(must_be_atom, Percepts),
+    retractall(holds(_, _)),
+    forall(member(P, Percepts), assertz(holds(P, init))).
+
+must_be_atom(P) :-
+    must_be(callable, P),
+    (   ground(P)
+    ->  true
+    ;   instantiation_error(P)
+    ).
+
+instantiation_error(_) :-
+    throw(error(instantiation_error, context(continuouspop:update_effects/1, _))).
+
+%!  current_state(-State) is det.
+%
+%   State is the list of atoms believed to hold now.
+
+current_state(State) :-
+    findall(P, holds(P, init), State).
+
+%!  add_goals(+Goals) is det.
+%
+%   Goals join the plan at the next add_new_goals/2.
+
+add_goals(Goals) :-
+    must_be(list, Goals),
+    forall(member(G, Goals), assertz(pending_goal(G))).
+
+%!  remove_flaw(+Plan0, +DB, -Plan, -Action) is det.
+%
+%   One cycle of the paper's repair (see the module header).  Action is a
+%   step to execute now or `noop`.
+
+remove_flaw(Plan0, DB, Plan, Action) :-
+    remove_flaw(Plan0, DB, Plan, Action, _).
+
+%!  remove_flaw(+Plan0, +DB, -Plan, -Action, -Outcome) is det.
+%
+%   As remove_flaw/4; Outcome is `planned` when the plan was completed,
+%   `replan` when the repair failed and Plan is a fresh plan of the goals.
+
+remove_flaw(Plan0, DB, Plan, Action, Outcome) :-
+    add_new_goals(Plan0, Plan1),
+    remove_unsupported_links(Plan1, Plan2),
+    remove_redundant_actions(Plan2, Plan3),
+    (   solve_open_preconditions(Plan3, DB, Plan4)
+    ->  Outcome = planned,
+        unexecuted_action(Plan4, Plan5, Action),
+        remove_historical_goals(Plan5, Plan)
+    ;   Outcome = replan,
+        Action = noop,
+        plan_goals(Plan3, Goals),
+        initial_plan(Goals, Plan),
+        debug(cpop(continuous), 'repair failed: fresh plan for ~p', [Goals])
+    ).
+
+%!  plan_goals(+Plan, -Goals) is det.
+%
+%   Goals are the preconditions of finish: supported or open.
+
+plan_goals(plan(_, _, Ls, Agenda, _), Goals) :-
+    findall(G, member(cl(_, G, finish), Ls), Linked),
+    findall(G, member(goal(G, finish), Agenda), Open),
+    append(Linked, Open, Goals).
+
+%!  add_new_goals(+Plan0, -Plan) is det.
+%
+%   Plan also pursues the goals given with add_goals/1 and, if Plan0 has
+%   no goal at all, those of the goal source.
+
+add_new_goals(Plan0, Plan) :-
+    findall(G, retract(pending_goal(G)), Given),
+    plan_goals(Plan0, Old),
+    (   Old == [],
+        Given == []
+    ->  source_goals(New)
+    ;   New = Given
+    ),
+    exclude(known_goal(Old), New, Fresh),
+    Plan0 = plan(As, Os, Ls, Agenda0, DC),
+    maplist([G, goal(G, finish)]>>true, Fresh, Agenda1),
+    append(Agenda0, Agenda1, Agenda),
+    Plan = plan(As, Os, Ls, Agenda, DC).
+
+known_goal(Old, G) :-
+    member(G0, Old),
+    G0 == G,
+    !.
+
+source_goals(Goals) :-
+    (   setting(goal_source, Source)
+    ->  catch(( call(Source, Goals0),
+                must_be(list, Goals0)
+              ),
+              E,
+              ( print_message(warning, E),
+                fail
+              ))
+    ->  Goals = Goals0
+    ;   Goals = []
+    ).
+
+%!  remove_unsupported_links(+Plan0, -Plan) is det.
+%
+%   A link from Start whose fluent does not hold now is removed and its
+%   fluent is an open precondition of its consumer again.
+
+remove_unsupported_links(plan(As, Os, Ls0, Agenda0, DC), plan(As, Os, Ls, Agenda, DC)) :-
+    partition(unsupported_link, Ls0, Unsupported, Ls),
+    maplist([cl(_, P, B), goal(P, B)]>>true, Unsupported, Reopened),
+    append(Reopened, Agenda0, Agenda).
+
+unsupported_link(cl(start, P, _)) :-
+    \+ holds(P, init).
+
+%!  remove_redundant_actions(+Plan0, -Plan) is det.
+%
+%   Extend to Start every link whose fluent Start now supplies (when no
+%   step could delete it before its consumer), drop every action that
+%   then supplies nothing, and repeat until nothing changes.
+
+remove_redundant_actions(Plan0, Plan) :-
+    extend_links(Plan0, Plan1),
+    (   drop_useless_action(Plan1, Plan2)
+    ->  remove_redundant_actions(Plan2, Plan)
+    ;   Plan = Plan1
+    ).
+
+extend_links(plan(As, Os, Ls0, Agenda, DC), plan(As, Os, Ls, Agenda, DC)) :-
+    maplist(extend_link(As, Os), Ls0, Ls).
+
+extend_link(As, Os, cl(A, P, B), Link) :-
+    (   A \== start,
+        holds(P, init),
+        \+ possible_deleter(As, Os, P, B)
+    ->  Link = cl(start, P, B)
+    ;   Link = cl(A, P, B)
+    ).
+
+%   Some step other than B may come before B and delete P.
+possible_deleter(As, Os, P, B) :-
+    setting_value(domain, Domain),
+    member(act(S, Action), As),
+    S \== B,
+    \+ ( B \== finish,
+         memberchk(B < S, Os)
+       ),
+    \+ \+ ( Domain:deletes(Action, Q),
+            Q = P
+          ).
+
+drop_useless_action(plan(As0, Os0, Ls0, Agenda0, DC), plan(As, Os, Ls, Agenda, DC)) :-
+    select(act(N, _), As0, As),
+    \+ memberchk(cl(N, _, _), Ls0),
+    !,
+    debug(cpop(continuous), 'redundant action ~p', [N]),
+    exclude(link_into(N), Ls0, Ls),
+    exclude(goal_of(N), Agenda0, Agenda),
+    exclude(ordering_of(N), Os0, Os).
+
+link_into(N, cl(_, _, To)) :-
+    To == N.
+
+goal_of(N, goal(_, M)) :-
+    M == N.
+
+step_of(N, act(M, _)) :-
+    M == N.
+
+ordering_of(N, A < B) :-
+    (   A == N
+    ->  true
+    ;   B == N
+    ).
+
+%!  solve_open_preconditions(+Plan0, +DB, -Plan) is semidet.
+%!  solve_open_preconditions(+Plan0, +DB, -Plan, +Options) is semidet.
+%
+%   Plan completes Plan0 from the current beliefs with at most DB steps,
+%   within the search budget of continuouspop_init/2 or of Options
+%   (max_nodes(N), time_limit(S)).  Fails if there is none.
+
+solve_open_preconditions(Plan0, DB, Plan) :-
+    setting_value(search_options, Options),
+    solve_open_preconditions(Plan0, DB, Plan, Options).
+
+solve_open_preconditions(Plan0, DB, Plan, Options) :-
+    setting_value(domain, Domain),
+    current_state(State),
+    pop_search(Domain, State, Plan0, Result, [depth(DB)|Options]),
+    debug(cpop(continuous), 'solve_open_preconditions: ~p', [Result]),
+    Result = plan(Plan, _).
+
+%!  unexecuted_action(+Plan0, -Plan, -Action) is det.
+%
+%   Action is the first step, in plan order, that only Start precedes and
+%   whose preconditions all hold now (each is linked from Start), taken
+%   out of Plan0; the links it supplied now start at Start.  Action is
+%   `noop` and Plan = Plan0 when there is none.
+
+unexecuted_action(Plan0, Plan, Action) :-
+    Plan0 = plan(As0, Os0, Ls0, Agenda, DC),
+    plan_actions(Plan0, Steps),
+    (   member(act(N, A), Steps),
+        executable(N, Plan0)
+    ->  Action = A,
+        exclude(step_of(N), As0, As),
+        exclude(ordering_of(N), Os0, Os),
+        exclude(link_into(N), Ls0, Ls1),
+        maplist(resource_link(N), Ls1, Ls),
+        Plan = plan(As, Os, Ls, Agenda, DC)
+    ;   Action = noop,
+        Plan = Plan0
+    ).
+
+executable(N, plan(_, Os, Ls, Agenda, _)) :-
+    \+ member(_ < N, Os),
+    \+ ( member(Goal, Agenda), goal_of(N, Goal) ),
+    forall(( member(cl(From, P, To), Ls), To == N ),
+           (   From == start,
+               holds(P, init)
+           )).
+
+resource_link(N, cl(From, P, To), cl(From1, P, To)) :-
+    (   From == N
+    ->  From1 = start
+    ;   From1 = From
+    ).
+
+%!  remove_historical_goals(+Plan0, -Plan) is det.
+%
+%   When Plan0 has no step and no open goal, every goal holds now: they
+%   are history and Plan is the empty plan.  Otherwise Plan = Plan0.
+
+remove_historical_goals(Plan0, Plan) :-
+    (   Plan0 = plan([], _, Ls, [], _),
+        Ls \== [],
+        forall(member(cl(From, P, _), Ls),
+               (   From == start,
+                   holds(P, init)
+               ))
+    ->  debug(cpop(continuous), 'goals met: ~p', [Ls]),
+        empty_plan(Plan)
+    ;   Plan = Plan0
+    ).
