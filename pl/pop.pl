@@ -18,7 +18,7 @@
 :- use_module(library(ordsets), [ord_union/3, ord_memberchk/2, list_to_ord_set/2]).
 :- use_module(library(pairs), [pairs_values/2]).
 :- use_module(library(option), [option/3]).
-:- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
+:- use_module(library(error), [must_be/2, existence_error/2]).
 :- use_module(library(debug), [debug/3]).
 :- use_module(library(yall), [(>>)/2, (>>)/3, (>>)/4, (>>)/5]).
 
@@ -282,7 +282,10 @@ check_domain(Domain) :-
            (   current_predicate(Domain:PI)
            ->  true
            ;   existence_error(procedure, Domain:PI)
-           )).
+           )),
+    % every action that adds something must have preconditions
+    forall(clause(Domain:achieves(A, _), _),
+           must_have_preconditions(Domain, A)).
 
 check_agenda(Ctx, plan(_, _, _, Agenda, _)) :-
     forall(member(goal(C, _), Agenda),
@@ -335,7 +338,7 @@ classify(Ctx, C, Kind) :-
     arg(1, Ctx, Domain),
     arg(2, Ctx, Kinds),
     (   var(C)
-    ->  domain_error(fluent, C)
+    ->  not_a_condition(Domain, C)
     ;   C = (_ \= _)
     ->  Kind = inequality
     ;   pi_of(C, PI),
@@ -343,8 +346,14 @@ classify(Ctx, C, Kind) :-
     ->  Kind = Kind0
     ;   predicate_property(Domain:C, defined)
     ->  Kind = test
-    ;   domain_error(fluent, C)
+    ;   not_a_condition(Domain, C)
     ).
+
+not_a_condition(Domain, C) :-
+    format(string(Why), "not a fluent, derived or static relation, or test of domain ~w",
+           [Domain]),
+    throw(error(domain_error(fluent, C), context(_, Why))).
+
 
 index_atoms(Atoms, Index) :-
     empty_assoc(E),
@@ -875,8 +884,12 @@ next_index(As, K) :-
     ).
 
 step_preconditions(Domain, A, Ps) :-
+    must_have_preconditions(Domain, A),
+    Domain:preconditions(A, Ps).
+
+must_have_preconditions(Domain, A) :-
     (   \+ \+ clause(Domain:preconditions(A, _), _)
-    ->  Domain:preconditions(A, Ps)
+    ->  true
     ;   existence_error(preconditions, Domain:A)
     ).
 

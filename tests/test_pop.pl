@@ -1,0 +1,243 @@
+/*  plunit tests for pl/pop.pl: plans, threats, static and derived
+    conditions, limits and errors.
+*/
+
+:- prolog_load_context(directory, Dir),
+   atom_concat(Dir, '/../pl', PlDir),
+   (   user:file_search_path(cpop, PlDir)
+   ->  true
+   ;   asserta(user:file_search_path(cpop, PlDir))
+   ).
+
+:- use_module(cpop(pop)).
+:- use_module(cpop(domains/blocks), []).
+:- use_module(cpop(domains/grid), []).
+:- use_module(library(plunit)).
+:- use_module(library(lists), [nth1/3, subtract/3, member/2]).
+:- use_module(library(apply), [foldl/4, maplist/2]).
+
+%   Small domains for single behaviours, as module-qualified clauses.
+
+% promotion: kill_r deletes the r that use_r takes from Start
+pop_promote:preconditions(use_r, [r]).
+pop_promote:preconditions(kill_r, []).
+pop_promote:achieves(use_r, g1).
+pop_promote:achieves(kill_r, g2).
+pop_promote:deletes(kill_r, r).
+
+% demotion: make_h deletes the g that make_g supplies to finish
+pop_demote:preconditions(make_g, []).
+pop_demote:preconditions(make_h, []).
+pop_demote:achieves(make_g, g).
+pop_demote:achieves(make_h, h).
+pop_demote:deletes(make_h, g).
+
+% separation: wipe(X) may delete at(a), which Start supplies to finish
+pop_separate:preconditions(wipe(_), []).
+pop_separate:achieves(wipe(_), h).
+pop_separate:deletes(wipe(X), at(X)).
+
+% derived relation: ready <- has(a), has(b)
+pop_derived:preconditions(get(X), [item(X)]).
+pop_derived:achieves(get(X), has(X)).
+pop_derived:deletes(get(_), none).
+pop_derived:(ready <- has(a), has(b)).
+pop_derived:(item(X) << member(X, [a, b])).
+
+% tests: count(N) up to 3 by inc(N, N1), N1 bound by succ/2
+pop_count:preconditions(inc(N, N1), [count(N), N < 3, succ(N, N1)]).
+pop_count:achieves(inc(_, N1), count(N1)).
+pop_count:deletes(inc(N, _), count(N)).
+
+% an action with no preconditions/2 clause
+pop_broken:preconditions(other, []).
+pop_broken:achieves(orphan, g).
+
+sussman_state([on(c, a), on(a, table), on(b, table), clear(c), clear(b)]).
+
+%!  executes(+Domain, +State0, +Steps, -State) is semidet.
+%
+%   Steps run in order from State0: each step's preconditions hold
+%   (fluents in the state, the rest proved) when it runs.
+executes(_, State, [], State).
+executes(D, S0, [A|As], S) :-
+    D:preconditions(A, Ps),
+    maplist(holds_in(D, S0), Ps),
+    !,
+    findall(E, D:deletes(A, E), Dels),
+    findall(E, D:achieves(A, E), Adds),
+    subtract(S0, Dels, S1),
+    subtract(Adds, S1, New),
+    append(S1, New, S2),
+    executes(D, S2, As, S).
+
+holds_in(D, S, C) :-
+    (   C = (X \= Y)
+    ->  X \= Y
+    ;   condition_kind(D, C, fluent)
+    ->  memberchk(C, S)
+    ;   condition_kind(D, C, static)
+    ->  D:(C << Body),
+        call(D:Body)
+    ;   call(D:C)
+    ).
+
+solves(D, State, Goals, Plan) :-
+    plan_steps(Plan, Steps),
+    executes(D, State, Steps, Final),
+    forall(member(G, Goals), memberchk(G, Final)).
+
+:- begin_tests(pop).
+
+test(sussman_anomaly, Len == 3) :-
+    sussman_state(S),
+    Goals = [on(a, b), on(b, c)],
+    plan(blocks, S, Goals, Plan),
+    assertion(solves(blocks, S, Goals, Plan)),
+    plan_steps(Plan, Steps),
+    length(Steps, Len),
+    Plan = plan(_, _, _, Agenda, _),
+    assertion(Agenda == []).
+
+test(plan_term_shape) :-
+    sussman_state(S),
+    plan(blocks, S, [on(a, b), on(b, c)], plan(As, Os, Ls, Agenda, _DC)),
+    assertion(Agenda == []),
+    forall(member(A, As), assertion(A = act(_, move(_, _, _)))),
+    assertion(memberchk(cl(_, on(a, b), finish), Ls)),
+    assertion(memberchk(cl(_, on(b, c), finish), Ls)),
+    assertion(memberchk(cl(start, on(c, a), _), Ls)),
+    % the orderings are transitively closed
+    forall(( member(X < Y, Os), member(Y < Z, Os) ),
+           assertion(memberchk(X < Z, Os))).
+
+test(linearisation_respects_orderings) :-
+    sussman_state(S),
+    plan(blocks, S, [on(a, b), on(b, c)], Plan),
+    plan_actions(Plan, Steps),
+    Plan = plan(_, Os, _, _, _),
+    forall(member(X < Y, Os),
+           ( nth1(IX, Steps, act(X, _)),
+             nth1(IY, Steps, act(Y, _)),
+             assertion(IX < IY)
+           )).
+
+test(four_block_reversal_is_optimal, Len == 4) :-
+    S = [on(a, table), on(b, a), on(c, b), on(d, c), clear(d)],
+    Goals = [on(a, b), on(b, c), on(c, d)],
+    plan(blocks, S, Goals, Plan),
+    assertion(solves(blocks, S, Goals, Plan)),
+    plan_steps(Plan, Steps),
+    length(Steps, Len).
+
+test(goal_already_true, Plan == plan([], [], [cl(start, on(a, b), finish)], [], [])) :-
+    plan(blocks, [on(a, b), on(b, table), clear(a)], [on(a, b)], Plan).
+
+test(table_always_clear) :-
+    % no clear(table) in the state: moving onto the table needs none
+    plan(blocks, [on(a, b), on(b, table), clear(a)], [on(b, a)], Plan),
+    plan_steps(Plan, Steps),
+    assertion(Steps == [move(a, b, table), move(b, table, a)]).
+
+test(no_detour_two_cells, Len == 2) :-
+    plan(grid, [at(c(2, 2))], [at(c(4, 2))], Plan),
+    assertion(solves(grid, [at(c(2, 2))], [at(c(4, 2))], Plan)),
+    plan_steps(Plan, Steps),
+    length(Steps, Len).
+
+test(no_detour_ten_cells, Len == 10) :-
+    plan(grid, [at(c(2, 2))], [at(c(12, 7))], Plan),
+    assertion(solves(grid, [at(c(2, 2))], [at(c(12, 7))], Plan)),
+    plan_steps(Plan, Steps),
+    length(Steps, Len).
+
+test(grab_four_moves_fit_the_bound, Len == 5) :-
+    % the original failed on 5-step trips inside DB = 6
+    plan(grid, [at(c(1, 1))], [at(c(6, 1))], Plan, [depth(6)]),
+    plan_steps(Plan, Steps),
+    length(Steps, Len).
+
+test(promotion) :-
+    plan(pop_promote, [r], [g1, g2], plan(As, Os, _, [], _)),
+    memberchk(act(U, use_r), As),
+    memberchk(act(K, kill_r), As),
+    assertion(memberchk(U < K, Os)).
+
+test(demotion) :-
+    plan(pop_demote, [], [g, h], plan(As, Os, _, [], _)),
+    memberchk(act(G, make_g), As),
+    memberchk(act(H, make_h), As),
+    assertion(memberchk(H < G, Os)).
+
+test(separation) :-
+    plan(pop_separate, [at(a)], [at(a), h], plan(As, Os, Ls, [], DC)),
+    assertion(As = [act(_, wipe(X))]),
+    As = [act(_, wipe(X))],
+    assertion(var(X)),
+    assertion(Os == []),
+    assertion(memberchk(cl(start, at(a), finish), Ls)),
+    assertion(DC = [at(X1) \= at(a)]),
+    DC = [at(X1) \= _],
+    assertion(X1 == X).
+
+test(derived_goal_expands, Steps == [get(a), get(b)]) :-
+    plan(pop_derived, [], [ready], Plan),
+    plan_steps(Plan, Steps0),
+    msort(Steps0, Steps).
+
+test(static_and_test_preconditions, Steps == [inc(0, 1), inc(1, 2)]) :-
+    plan(pop_count, [count(0)], [count(2)], Plan),
+    plan_steps(Plan, Steps).
+
+test(test_bounds_plan, fail) :-
+    plan(pop_count, [count(0)], [count(4)], _, [depth(6)]).
+
+test(condition_kinds) :-
+    assertion(condition_kind(grid, at(c(1, 1)), fluent)),
+    assertion(condition_kind(grid, valid_move(_, _), static)),
+    assertion(condition_kind(blocks, _ \= _, inequality)),
+    assertion(condition_kind(pop_derived, ready, derived)),
+    assertion(condition_kind(pop_count, _ < _, test)).
+
+test(unsatisfiable_within_depth, fail) :-
+    sussman_state(S),
+    plan(blocks, S, [on(a, b), on(b, c)], _, [depth(2)]).
+
+test(depth_zero_needs_no_steps) :-
+    plan(blocks, [on(a, b), on(b, table), clear(a)], [on(a, b)], _, [depth(0)]).
+
+test(node_budget, Why == max_nodes) :-
+    sussman_state(S),
+    initial_plan([on(a, b), on(b, c)], P0),
+    pop_search(blocks, S, P0, no_plan(Why, stats(Expanded, _, _)), [max_nodes(2)]),
+    assertion(Expanded == 2).
+
+test(node_budget_is_reproducible) :-
+    sussman_state(S),
+    initial_plan([on(a, b), on(b, c)], P0),
+    pop_search(blocks, S, P0, plan(P1, stats(E1, G1, _)), [max_nodes(500)]),
+    pop_search(blocks, S, P0, plan(P2, stats(E2, G2, _)), [max_nodes(500)]),
+    assertion(P1 =@= P2),
+    assertion(E1-G1 == E2-G2).
+
+test(exhausted, Why == exhausted) :-
+    initial_plan([on(a, b)], P0),
+    pop_search(blocks, [on(a, table), on(b, table), clear(a)], P0, no_plan(Why, _),
+               [depth(3)]).
+
+test(error_no_preconditions, error(existence_error(preconditions, pop_broken:orphan))) :-
+    plan(pop_broken, [], [g], _).
+
+test(error_goal_not_a_fluent, error(domain_error(fluent, flying(a)), _)) :-
+    plan(blocks, [on(a, table), clear(a)], [flying(a)], _).
+
+test(error_negative_depth, error(type_error(nonneg, -1))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _, [depth(-1)]).
+
+test(error_depth_not_integer, error(type_error(nonneg, six))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _, [depth(six)]).
+
+test(error_unknown_domain, error(existence_error(module, no_such_domain))) :-
+    plan(no_such_domain, [], [g], _).
+
+:- end_tests(pop).
