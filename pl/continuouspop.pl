@@ -257,9 +257,10 @@ known_goal(Old, G) :-
     G0 == G,
     !.
 
+%   A goal source that fails or throws has no goals now.
 source_goals(Goals) :-
-    (   setting(goal_source, Source)
-    ->  catch(( call(Source, Goals0),
+    (   setting(goal_source, Source),
+        catch(( call(Source, Goals0),
                 must_be(list, Goals0)
               ),
               E,

@@ -1,0 +1,220 @@
+/*  plunit tests for pl/continuouspop.pl: the paper's repair steps, and
+    Russell & Norvig's continuous-planning example (AIMA 2nd ed., 12.6)
+    replayed cycle by cycle with assertions on the plan term.
+*/
+
+:- prolog_load_context(directory, Dir),
+   atom_concat(Dir, '/../pl', PlDir),
+   (   user:file_search_path(cpop, PlDir)
+   ->  true
+   ;   asserta(user:file_search_path(cpop, PlDir))
+   ).
+
+:- use_module(cpop(continuouspop)).
+:- use_module(cpop(pop), [plan_steps/2]).
+:- use_module(cpop(domains/blocks), []).
+:- use_module(library(plunit)).
+:- use_module(library(lists), [member/2]).
+
+% a chain: first supplies p, second needs p and supplies g
+cp_chain:preconditions(first, []).
+cp_chain:preconditions(second, [p]).
+cp_chain:achieves(first, p).
+cp_chain:achieves(second, g).
+cp_chain:deletes(second, none).
+
+table_state([on(a, table), on(b, table), on(c, table), on(d, table),
+             clear(a), clear(b), clear(c), clear(d)]).
+
+steps(plan(As, _, _, _, _), Actions) :-
+    findall(A, member(act(_, A), As), Actions0),
+    msort(Actions0, Actions).
+
+%   Goal sources for the tests.
+:- dynamic served/1.
+
+one_batch(Goals) :-
+    \+ served(_),
+    assertz(served(once)),
+    Goals = [on(a, b)].
+
+broken_source(_) :-
+    throw(error(type_error(list, nonsense), _)).
+
+%   The broken source's error is logged as a warning: record it, print
+%   nothing.
+:- dynamic logged/1.
+:- multifile user:message_hook/3.
+user:message_hook(error(type_error(list, nonsense), _), warning, _) :-
+    assertz(user:logged(broken_source)).
+
+:- begin_tests(continuouspop).
+
+test(russell_norvig_scenario) :-
+    continuouspop_init(blocks, [goals([on(c, d), on(d, b)])]),
+    table_state(S0),
+    update_effects(S0),
+    empty_plan(P0),
+    % cycle 0, by hand: the goals are added and planned
+    add_new_goals(P0, P1),
+    assertion(P1 == plan([], [], [], [goal(on(c, d), finish), goal(on(d, b), finish)], [])),
+    solve_open_preconditions(P1, 6, P2),
+    assertion(steps(P2, [move(c, table, d), move(d, table, b)])),
+    P2 = plan(As2, Os2, Ls2, [], _),
+    memberchk(act(Nc, move(c, table, d)), As2),
+    memberchk(act(Nd, move(d, table, b)), As2),
+    assertion(memberchk(Nd < Nc, Os2)),   % d before c: c on d would take clear(d)
+    assertion(memberchk(cl(Nd, on(d, b), finish), Ls2)),
+    % another agent puts d on b before we act
+    update_effects([on(a, table), on(b, table), on(c, table), on(d, b),
+                    clear(a), clear(c), clear(d)]),
+    remove_unsupported_links(P2, P3),
+    P3 = plan(_, _, Ls3, Agenda3, _),
+    assertion(\+ memberchk(cl(start, on(d, table), Nd), Ls3)),
+    assertion(\+ memberchk(cl(start, clear(b), Nd), Ls3)),
+    assertion(memberchk(goal(on(d, table), Nd), Agenda3)),
+    remove_redundant_actions(P3, P4),
+    P4 = plan(As4, _, Ls4, Agenda4, _),
+    assertion(memberchk(cl(start, on(d, b), finish), Ls4)),
+    assertion(As4 = [act(Nc, move(c, table, d))]),
+    assertion(\+ member(goal(_, Nd), Agenda4)),
+    % the rest of the cycle executes move(c, table, d)
+    remove_flaw(P2, 6, P5, A5),
+    assertion(A5 == move(c, table, d)),
+    assertion(P5 = plan([], [], _, [], [])),
+    P5 = plan(_, _, Ls5, _, _),
+    assertion(memberchk(cl(start, on(c, d), finish), Ls5)),
+    assertion(memberchk(cl(start, on(d, b), finish), Ls5)),
+    % the move fails: c lands on a; on(c, d) is open again and re-planned
+    S6 = [on(a, table), on(b, table), on(c, a), on(d, b), clear(c), clear(d)],
+    update_effects(S6),
+    remove_unsupported_links(P5, P6),
+    assertion(P6 = plan([], [], [cl(start, on(d, b), finish)], [goal(on(c, d), finish)], [])),
+    remove_flaw(P5, 6, P7, A7),
+    assertion(A7 == move(c, a, d)),
+    % it works this time: the goals hold, they are history
+    update_effects([on(a, table), on(b, table), on(c, d), on(d, b), clear(c), clear(a)]),
+    remove_flaw(P7, 6, P8, A8),
+    assertion(A8 == noop),
+    assertion(P8 == plan([], [], [], [], [])),
+    % a new goal given afterwards is picked up
+    add_goals([on(a, c)]),
+    remove_flaw(P8, 6, P9, A9),
+    assertion(A9 == move(a, table, c)),
+    assertion(P9 = plan([], [], [cl(start, on(a, c), finish)], [], [])).
+
+test(redundant_actions_cascade) :-
+    continuouspop_init(cp_chain, [goals([g])]),
+    update_effects([]),
+    empty_plan(P0),
+    add_new_goals(P0, P1),
+    solve_open_preconditions(P1, 4, P2),
+    assertion(steps(P2, [first, second])),
+    % g now holds: second supplies nothing, then first supplies nothing
+    update_effects([g]),
+    remove_redundant_actions(P2, P3),
+    assertion(P3 == plan([], [], [cl(start, g, finish)], [], [])).
+
+test(unexecuted_action_needs_start_support) :-
+    continuouspop_init(cp_chain, [goals([g])]),
+    update_effects([]),
+    empty_plan(P0),
+    add_new_goals(P0, P1),
+    solve_open_preconditions(P1, 4, P2),
+    unexecuted_action(P2, P3, A),
+    % second waits for first; first is executable
+    assertion(A == first),
+    P3 = plan(As3, Os3, Ls3, [], _),
+    assertion(As3 = [act(_, second)]),
+    assertion(Os3 == []),
+    assertion(memberchk(cl(start, p, _), Ls3)).
+
+test(failed_repair_gives_noop_and_fresh_plan) :-
+    continuouspop_init(blocks, [goals([on(a, b), on(b, a)])]),
+    update_effects([on(a, table), on(b, table), clear(a), clear(b)]),
+    empty_plan(P0),
+    remove_flaw(P0, 4, P1, A1, Outcome),
+    assertion(A1 == noop),
+    assertion(Outcome == replan),
+    assertion(P1 == plan([], [], [], [goal(on(a, b), finish), goal(on(b, a), finish)], [])),
+    % and it keeps answering
+    remove_flaw(P1, 4, _, A2),
+    assertion(A2 == noop).
+
+test(replan_from_current_state) :-
+    continuouspop_init(blocks, [goals([on(a, b)]), max_nodes(1)]),
+    update_effects([on(a, table), on(b, table), clear(a), clear(b)]),
+    empty_plan(P0),
+    % a budget of one node cannot finish the plan: noop, fresh plan
+    remove_flaw(P0, 4, P1, noop, replan),
+    % the world changes; with a budget the fresh plan is made from it
+    continuouspop_init(blocks, [max_nodes(100)]),
+    update_effects([on(a, c), on(c, table), on(b, table), clear(a), clear(b)]),
+    remove_flaw(P1, 4, _, A),
+    assertion(A == move(a, c, b)).
+
+test(goal_source_used_when_no_goals) :-
+    retractall(user:served(_)),
+    continuouspop_init(blocks, [goal_source(one_batch)]),
+    update_effects([on(a, table), on(b, table), clear(a), clear(b)]),
+    empty_plan(P0),
+    remove_flaw(P0, 4, P1, A1),
+    assertion(A1 == move(a, table, b)),
+    update_effects([on(a, b), on(b, table), clear(a)]),
+    remove_flaw(P1, 4, P2, A2),
+    assertion(A2 == noop),
+    % the source is empty now: the planner keeps answering noop
+    remove_flaw(P2, 4, P3, A3),
+    assertion(A3 == noop),
+    assertion(P3 == plan([], [], [], [], [])).
+
+test(goal_source_error_is_no_goals) :-
+    continuouspop_init(blocks, [goal_source(broken_source)]),
+    update_effects([on(a, table), clear(a)]),
+    empty_plan(P0),
+    retractall(user:logged(_)),
+    catch(remove_flaw(P0, 4, P1, A), E, true),
+    assertion(var(E)),
+    assertion(user:logged(broken_source)),
+    assertion(A == noop),
+    assertion(P1 == plan([], [], [], [], [])).
+
+test(beliefs_are_per_thread) :-
+    update_effects([on(a, table)]),
+    thread_create(( update_effects([on(b, table)]),
+                    findall(P, holds(P, init), Ps),
+                    Ps == [on(b, table)]
+                  ), T, []),
+    thread_join(T, Status),
+    assertion(Status == true),
+    findall(P, holds(P, init), Mine),
+    assertion(Mine == [on(a, table)]).
+
+test(bad_perception, error(type_error(list, oops))) :-
+    update_effects(oops).
+
+test(non_ground_perception, error(instantiation_error, _)) :-
+    update_effects([on(_, table)]).
+
+test(continuouspop_loop) :-
+    nb_setval(cp_test_inputs,
+              [ [on(a, table), on(b, table), clear(a), clear(b)],
+                [on(a, b), on(b, table), clear(a)]
+              ]),
+    nb_setval(cp_test_actions, []),
+    continuouspop_init(blocks, [goals([on(a, b)]),
+                                perceive(next_input), execute(record_action)]),
+    empty_plan(P0),
+    continuouspop(P0, 4),
+    nb_getval(cp_test_actions, Actions),
+    assertion(Actions == [noop, move(a, table, b)]).
+
+:- end_tests(continuouspop).
+
+next_input(P) :-
+    nb_getval(cp_test_inputs, [P|Ps]),
+    nb_setval(cp_test_inputs, Ps).
+
+record_action(A, _Plan, _Outcome) :-
+    nb_getval(cp_test_actions, As),
+    nb_setval(cp_test_actions, [A|As]).
