@@ -16,7 +16,7 @@
                 plan_goals/2
               ]).
 :- use_module(library(option), [option/2, option/3, select_option/4]).
-:- use_module(library(error), [must_be/2, existence_error/2, permission_error/3]).
+:- use_module(library(error), [must_be/2, domain_error/2, existence_error/2, permission_error/3]).
 :- use_module(library(debug), [debug/3]).
 :- use_module(library(apply), [maplist/2, maplist/3]).
 
@@ -169,9 +169,16 @@ planner_take_action(Id, Action) :-
 %   answer.
 
 planner_wait_action(Id, Timeout, Action) :-
-    must_be(nonneg, Timeout),
+    must_be_seconds(Timeout),
     planner(Id, _, _, AQ, _),
     newest_action(AQ, Timeout, Action).
+
+must_be_seconds(S) :-
+    must_be(number, S),
+    (   S >= 0
+    ->  true
+    ;   domain_error(non_negative_seconds, S)
+    ).
 
 newest_action(AQ, Timeout, Action) :-
     thread_get_message(AQ, action(_, A0), [timeout(Timeout)]),
@@ -376,7 +383,7 @@ agent_run(M:Options) :-
     select_option(execute(Execute), Options2, Options3),
     select_option(fallback(Fallback), Options3, Options4),
     select_option(cycle(Cycle), Options4, Options5, 0.1),
-    must_be(nonneg, Cycle),
+    must_be_seconds(Cycle),
     select_option(max_cycles(MaxCycles), Options5, PlannerOptions, infinite),
     gensym(cpop_agent_, Id),
     setup_call_cleanup(
@@ -422,4 +429,4 @@ controller_loop(Id, Perceive, Execute, Fallback, Cycle, MaxCycles, N) :-
 
 prolog:message(cpop_planner_restarted(Id, E)) -->
     [ 'cpop planner ~p failed and is restarted: '-[Id] ],
-    translate_message(E).
+    prolog:translate_message(E).

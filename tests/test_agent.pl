@@ -1,0 +1,195 @@
+/*  plunit tests for pl/agent.pl: planner threads, the queue of one,
+    lockstep, restart after an exception, the controller's fallback and
+    clean shutdown.  Real threads and message queues throughout.
+*/
+
+:- prolog_load_context(directory, Dir),
+   atom_concat(Dir, '/../pl', PlDir),
+   (   user:file_search_path(cpop, PlDir)
+   ->  true
+   ;   asserta(user:file_search_path(cpop, PlDir))
+   ).
+
+:- use_module(cpop(agent)).
+:- use_module(cpop(domains/blocks), []).
+:- use_module(cpop(domains/grid), []).
+:- use_module(library(plunit)).
+:- use_module(library(lists), [member/2]).
+
+two_on_table([on(a, table), on(b, table), clear(a), clear(b)]).
+a_on_b([on(a, b), on(b, table), clear(a)]).
+
+%   A goal source that holds the planner until the test opens the gate.
+gated_goals(Goals) :-
+    thread_get_message(agent_test_gate, open),
+    Goals = [on(a, b)].
+
+%   The planner's restart is logged as an error: record it quietly.
+:- dynamic user:restart_logged/1.
+:- multifile user:message_hook/3.
+user:message_hook(cpop_planner_restarted(Id, _), error, _) :-
+    assertz(user:restart_logged(Id)).
+
+stop_all :-
+    forall(current_planner(Id), planner_stop(Id)).
+
+wait_cycles(Id, N) :-
+    between(1, 500, _),
+    planner_status(Id, S),
+    (   S.cycles >= N
+    ->  !
+    ;   sleep(0.01),
+        fail
+    ).
+
+:- begin_tests(agent, [cleanup(stop_all)]).
+
+test(lockstep_step, [cleanup(planner_stop(p))]) :-
+    planner_start(p, blocks, [goals([on(a, b)])]),
+    two_on_table(S0),
+    planner_step(p, S0, A1, [timeout(10)]),
+    assertion(A1 == move(a, table, b)),
+    planner_current_plan(p, Plan),
+    assertion(Plan = plan([], [], [cl(start, on(a, b), finish)], [], [])),
+    a_on_b(S1),
+    planner_step(p, S1, A2, [timeout(10)]),
+    assertion(A2 == noop),
+    planner_status(p, Status),
+    assertion(Status.cycles == 2),
+    assertion(Status.actions == 1),
+    assertion(Status.noops == 1),
+    assertion(Status.plans == 2),
+    assertion(Status.restarts == 0).
+
+test(async_post_take, [cleanup(planner_stop(p))]) :-
+    planner_start(p, blocks, [goals([on(a, b)])]),
+    assertion(\+ planner_take_action(p, _)),
+    two_on_table(S0),
+    planner_post(p, S0),
+    planner_wait_action(p, 10, A),
+    assertion(A == move(a, table, b)),
+    assertion(\+ planner_take_action(p, _)).
+
+test(newest_perception_wins, [ setup(message_queue_create(_, [alias(agent_test_gate)])),
+                               cleanup(( planner_stop(p),
+                                         message_queue_destroy(agent_test_gate)
+                                       ))
+                             ]) :-
+    planner_start(p, blocks, [goal_source(gated_goals)]),
+    two_on_table(S0),
+    a_on_b(S1),
+    planner_post(p, S0),
+    % the planner is now held inside its first cycle; three more arrive
+    planner_post(p, S0),
+    planner_post(p, S0),
+    planner_post(p, S1),
+    thread_send_message(agent_test_gate, open),
+    wait_cycles(p, 2),
+    sleep(0.1),
+    planner_status(p, Status),
+    % the first and the newest perception were planned on; two were dropped
+    assertion(Status.cycles == 2),
+    planner_take_action(p, A),
+    % only the newest answer is taken: the goal already holds in S1
+    assertion(A == noop).
+
+test(restart_after_exception, [cleanup(planner_stop(p))]) :-
+    retractall(user:restart_logged(_)),
+    planner_start(p, blocks, [goals([on(a, b)])]),
+    % not a list: the planner's cycle throws
+    planner_step(p, not_a_perception, A0, [timeout(10)]),
+    assertion(A0 == noop),
+    assertion(user:restart_logged(p)),
+    two_on_table(S0),
+    planner_step(p, S0, A1, [timeout(10)]),
+    assertion(A1 == move(a, table, b)),
+    planner_status(p, Status),
+    assertion(Status.restarts == 1).
+
+test(add_goals_at_run_time, [cleanup(planner_stop(p))]) :-
+    planner_start(p, blocks, []),
+    two_on_table(S0),
+    planner_step(p, S0, A0, [timeout(10)]),
+    assertion(A0 == noop),
+    planner_add_goals(p, [on(b, a)]),
+    planner_step(p, S0, A1, [timeout(10)]),
+    assertion(A1 == move(b, table, a)).
+
+test(several_planners, [cleanup(( planner_stop(blocks1), planner_stop(robot1) ))]) :-
+    planner_start(blocks1, blocks, [goals([on(a, b)])]),
+    planner_start(robot1, grid, [goals([at(c(3, 1))]), depth(4)]),
+    two_on_table(S0),
+    planner_post(blocks1, S0),
+    planner_post(robot1, [at(c(1, 1))]),
+    planner_wait_action(blocks1, 10, A1),
+    planner_wait_action(robot1, 10, A2),
+    assertion(A1 == move(a, table, b)),
+    assertion(A2 = move(c(1, 1), c(2, _))).
+
+test(lockstep_is_reproducible, [cleanup(planner_stop(p))]) :-
+    planner_start(p, grid, [goals([at(c(6, 4))]), depth(8), max_nodes(50)]),
+    findall(A, ( member(Cell, [c(1, 1), c(2, 2), c(3, 3)]),
+                 planner_step(p, [at(Cell)], A, [timeout(10)])
+               ),
+            Run1),
+    planner_stop(p),
+    planner_start(p, grid, [goals([at(c(6, 4))]), depth(8), max_nodes(50)]),
+    findall(A, ( member(Cell, [c(1, 1), c(2, 2), c(3, 3)]),
+                 planner_step(p, [at(Cell)], A, [timeout(10)])
+               ),
+            Run2),
+    assertion(Run1 == Run2),
+    assertion(Run1 = [move(c(1, 1), _), move(c(2, 2), _), move(c(3, 3), _)]).
+
+test(stop_frees_the_planner) :-
+    planner_start(p, blocks, []),
+    planner_stop(p),
+    assertion(\+ current_planner(p)),
+    catch(planner_post(p, []), E, true),
+    assertion(E = error(existence_error(planner, p), _)).
+
+test(start_twice, [ error(permission_error(create, planner, p)),
+                    cleanup(planner_stop(p))
+                  ]) :-
+    planner_start(p, blocks, []),
+    planner_start(p, blocks, []).
+
+test(agent_run_with_fallback) :-
+    two_on_table(S0),
+    a_on_b(S1),
+    nb_setval(agent_test_inputs, [S0, S1, S1]),
+    nb_setval(agent_test_done, []),
+    agent_run([ domain(blocks), goals([on(a, b)]),
+                perceive(next_input), execute(record), fallback(reactive),
+                cycle(0.5)
+              ]),
+    nb_getval(agent_test_done, Done),
+    % planned first; once the goal holds the planner says noop: fallback
+    assertion(Done == [reactive(S1), reactive(S1), move(a, table, b)]),
+    assertion(\+ current_planner(_)).
+
+test(agent_run_controller_does_not_wait) :-
+    % a planner with nothing to do in time: the controller keeps its cycle
+    two_on_table(S0),
+    nb_setval(agent_test_inputs, [S0, S0, S0]),
+    nb_setval(agent_test_done, []),
+    agent_run([ domain(blocks), goals([on(a, b), on(b, a)]),
+                perceive(next_input), execute(record), fallback(reactive),
+                cycle(0.05), depth(2), max_nodes(50)
+              ]),
+    nb_getval(agent_test_done, Done),
+    assertion(Done == [reactive(S0), reactive(S0), reactive(S0)]).
+
+:- end_tests(agent).
+
+next_input(P) :-
+    (   nb_getval(agent_test_inputs, [P|Ps])
+    ->  nb_setval(agent_test_inputs, Ps)
+    ;   P = stop
+    ).
+
+record(A) :-
+    nb_getval(agent_test_done, As),
+    nb_setval(agent_test_done, [A|As]).
+
+reactive(Percepts, reactive(Percepts)).
