@@ -160,7 +160,7 @@ test(agent_run_with_fallback) :-
     nb_setval(agent_test_inputs, [S0, S1, S1]),
     nb_setval(agent_test_done, []),
     agent_run([ domain(blocks), goals([on(a, b)]),
-                perceive(next_input), execute(record), fallback(reactive),
+                perceive(agent_next_input), execute(agent_record), fallback(reactive),
                 cycle(0.5)
               ]),
     nb_getval(agent_test_done, Done),
@@ -174,7 +174,7 @@ test(agent_run_controller_does_not_wait) :-
     nb_setval(agent_test_inputs, [S0, S0, S0]),
     nb_setval(agent_test_done, []),
     agent_run([ domain(blocks), goals([on(a, b), on(b, a)]),
-                perceive(next_input), execute(record), fallback(reactive),
+                perceive(agent_next_input), execute(agent_record), fallback(reactive),
                 cycle(0.05), depth(2), max_nodes(50)
               ]),
     nb_getval(agent_test_done, Done),
@@ -182,13 +182,13 @@ test(agent_run_controller_does_not_wait) :-
 
 :- end_tests(agent).
 
-next_input(P) :-
+agent_next_input(P) :-
     (   nb_getval(agent_test_inputs, [P|Ps])
     ->  nb_setval(agent_test_inputs, Ps)
     ;   P = stop
     ).
 
-record(A) :-
+agent_record(A) :-
     nb_getval(agent_test_done, As),
     nb_setval(agent_test_done, [A|As]).
 

@@ -203,7 +203,7 @@ test(continuouspop_loop) :-
               ]),
     nb_setval(cp_test_actions, []),
     continuouspop_init(blocks, [goals([on(a, b)]),
-                                perceive(next_input), execute(record_action)]),
+                                perceive(cp_next_input), execute(cp_record_action)]),
     empty_plan(P0),
     continuouspop(P0, 4),
     nb_getval(cp_test_actions, Actions),
@@ -211,10 +211,10 @@ test(continuouspop_loop) :-
 
 :- end_tests(continuouspop).
 
-next_input(P) :-
+cp_next_input(P) :-
     nb_getval(cp_test_inputs, [P|Ps]),
     nb_setval(cp_test_inputs, Ps).
 
-record_action(A, _Plan, _Outcome) :-
+cp_record_action(A, _Plan, _Outcome) :-
     nb_getval(cp_test_actions, As),
     nb_setval(cp_test_actions, [A|As]).
