@@ -1,0 +1,1188 @@
+/*  zmq4pl.c: libzmq for SWI-Prolog, the foreign half of pl/zmq.pl.
+
+    Contexts and sockets are blobs with release hooks.  A context counts
+    its open sockets and is terminated (zmq_ctx_term) only when its handle
+    is closed or garbage collected AND its last socket is closed; every
+    socket gets linger 0, so termination never waits.  A socket may only be
+    used by the Prolog thread that created it (libzmq's rule, checked here
+    and raised as permission_error).
+
+    Blocking calls first try the non-blocking operation (the hot path of a
+    controller that reads a frame which is already there), then zmq_poll in
+    short slices, calling PL_handle_signals() between slices, so that
+    thread_signal/2 and call_with_time_limit/2 interrupt them.
+
+    Frames are text: Prolog text is sent as UTF-8 and a received frame that
+    is valid UTF-8 becomes a string.  Anything else (a ROUTER's generated
+    identity, say) is bytes(ByteList), which sends back the same bytes.
+*/
+
+#include <SWI-Prolog.h>
+#include <SWI-Stream.h>
+#include <zmq.h>
+#include <errno.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define SLICE_MS 25             /* longest wait between signal checks */
+#define POLL_STACK_ITEMS 16     /* zmq_poll/3 item arrays up to this live on the C stack */
+
+		 /*******************************
+		 *            ATOMS             *
+		 *******************************/
+
+static atom_t ATOM_infinite;
+static atom_t ATOM_true;
+static atom_t ATOM_false;
+static atom_t ATOM_more;
+static atom_t ATOM_dontwait;
+static atom_t ATOM_in;
+static atom_t ATOM_out;
+static functor_t FUNCTOR_bytes1;
+static functor_t FUNCTOR_minus2;
+static functor_t FUNCTOR_error2;
+static functor_t FUNCTOR_zmq_error3;
+
+
+		 /*******************************
+		 *           CONTEXTS           *
+		 *******************************/
+
+/* live:    1 while the handle is open (not closed, not collected) plus one
+ *          per open socket; at 0 the libzmq context is terminated.
+ * holders: 1 for the blob plus one per open socket; at 0 the struct is
+ *          freed.  A socket holds both while open and drops both on close.
+ */
+typedef struct zctx
+{ void           *handle;
+  pthread_mutex_t lock;
+  int             live;
+  int             holders;
+  int             closed;       /* zmq_context_close/1 was called */
+} zctx;
+
+static int
+release_zctx_ref(zctx *c, int live, int hold)
+{ void *term = NULL;
+  int   free_it;
+
+  pthread_mutex_lock(&c->lock);
+  c->live -= live;
+  c->holders -= hold;
+  if ( c->live == 0 && c->handle )
+  { term = c->handle;
+    c->handle = NULL;
+  }
+  free_it = (c->holders == 0);
+  pthread_mutex_unlock(&c->lock);
+
+  if ( term )
+    zmq_ctx_term(term);         /* all its sockets are closed, linger 0 */
+  if ( free_it )
+  { pthread_mutex_destroy(&c->lock);
+    free(c);
+  }
+  return TRUE;
+}
+
+static int
+release_zctx_blob(atom_t a)
+{ zctx *c = PL_blob_data(a, NULL, NULL);
+  int was_closed;
+
+  pthread_mutex_lock(&c->lock);
+  was_closed = c->closed;
+  c->closed = TRUE;
+  pthread_mutex_unlock(&c->lock);
+
+  return release_zctx_ref(c, was_closed ? 0 : 1, 1);
+}
+
+static int
+compare_by_address(atom_t a, atom_t b)
+{ void *pa = PL_blob_data(a, NULL, NULL);
+  void *pb = PL_blob_data(b, NULL, NULL);
+
+  return pa < pb ? -1 : pa > pb ? 1 : 0;
+}
+
+static int
+write_zctx(IOSTREAM *s, atom_t a, int flags)
+{ zctx *c = PL_blob_data(a, NULL, NULL);
+
+  (void)flags;
+  Sfprintf(s, "<zmq_context>(%p)", c);
+  return TRUE;
+}
+
+static PL_blob_t zctx_blob =
+{ PL_BLOB_MAGIC,
+  PL_BLOB_UNIQUE|PL_BLOB_NOCOPY,
+  "zmq_context",
+  release_zctx_blob,
+  compare_by_address,
+  write_zctx,
+  NULL
+};
+
+
+		 /*******************************
+		 *           SOCKETS            *
+		 *******************************/
+
+typedef struct zsock
+{ void *handle;                 /* NULL once closed */
+  zctx *ctx;
+  int   owner;                  /* Prolog thread id of the creator */
+  int   type;                   /* ZMQ_REQ, ... */
+} zsock;
+
+typedef struct named_int
+{ const char *name;
+  int         value;
+  atom_t      atom;
+} named_int;
+
+static named_int socket_types[] =
+{ { "pair",   ZMQ_PAIR,   0 },
+  { "pub",    ZMQ_PUB,    0 },
+  { "sub",    ZMQ_SUB,    0 },
+  { "req",    ZMQ_REQ,    0 },
+  { "rep",    ZMQ_REP,    0 },
+  { "dealer", ZMQ_DEALER, 0 },
+  { "router", ZMQ_ROUTER, 0 },
+  { "pull",   ZMQ_PULL,   0 },
+  { "push",   ZMQ_PUSH,   0 },
+  { "xpub",   ZMQ_XPUB,   0 },
+  { "xsub",   ZMQ_XSUB,   0 },
+  { NULL,     0,          0 }
+};
+
+static const char *
+socket_type_name(int type)
+{ for(named_int *t = socket_types; t->name; t++)
+  { if ( t->value == type )
+      return t->name;
+  }
+  return "unknown";
+}
+
+static void
+close_zsock(zsock *s)
+{ void *h = s->handle;
+
+  s->handle = NULL;
+  zmq_close(h);
+  release_zctx_ref(s->ctx, 1, 1);
+  s->ctx = NULL;
+}
+
+static int
+release_zsock_blob(atom_t a)
+{ zsock *s = PL_blob_data(a, NULL, NULL);
+
+  if ( s->handle )              /* collected without zmq_close/1 */
+    close_zsock(s);
+  free(s);
+  return TRUE;
+}
+
+static int
+write_zsock(IOSTREAM *s, atom_t a, int flags)
+{ zsock *z = PL_blob_data(a, NULL, NULL);
+
+  (void)flags;
+  Sfprintf(s, "<zmq_socket>(%s,%p)", socket_type_name(z->type), z);
+  return TRUE;
+}
+
+static PL_blob_t zsock_blob =
+{ PL_BLOB_MAGIC,
+  PL_BLOB_UNIQUE|PL_BLOB_NOCOPY,
+  "zmq_socket",
+  release_zsock_blob,
+  compare_by_address,
+  write_zsock,
+  NULL
+};
+
+
+		 /*******************************
+		 *            ERRORS            *
+		 *******************************/
+
+/* error(zmq_error(Operation, ErrnoText, Culprit), _) for libzmq's errno */
+static int
+zmq_raise(const char *op, term_t culprit)
+{ int   e  = zmq_errno();
+  term_t ex = PL_new_term_ref();
+
+  if ( !ex ||
+       !PL_unify_term(ex,
+		      PL_FUNCTOR, FUNCTOR_error2,
+		        PL_FUNCTOR, FUNCTOR_zmq_error3,
+		          PL_CHARS, op,
+		          PL_CHARS, zmq_strerror(e),
+		          PL_TERM, culprit,
+		        PL_VARIABLE) )
+    return FALSE;
+  return PL_raise_exception(ex);
+}
+
+static int
+get_zctx(term_t t, zctx **cp)
+{ void      *data;
+  PL_blob_t *type;
+
+  if ( PL_is_variable(t) )
+    return PL_instantiation_error(t);
+  if ( PL_get_blob(t, &data, NULL, &type) && type == &zctx_blob )
+  { *cp = data;
+    return TRUE;
+  }
+  return PL_type_error("zmq_context", t);
+}
+
+/* A usable socket: a socket blob, still open, owned by this thread. */
+static int
+get_zsock(term_t t, zsock **sp)
+{ void      *data;
+  PL_blob_t *type;
+
+  if ( PL_get_blob(t, &data, NULL, &type) && type == &zsock_blob )
+  { zsock *s = data;
+
+    if ( !s->handle )
+      return PL_existence_error("zmq_socket", t);
+    if ( s->owner != PL_thread_self() )
+      return PL_permission_error("use", "zmq_socket", t);
+    *sp = s;
+    return TRUE;
+  }
+  if ( PL_is_variable(t) )
+    return PL_instantiation_error(t);
+  return PL_type_error("zmq_socket", t);
+}
+
+/* infinite -> -1, a non-negative integer -> itself */
+static int
+get_timeout(term_t t, int *ms)
+{ atom_t a;
+  int    i;
+
+  if ( PL_get_atom(t, &a) && a == ATOM_infinite )
+  { *ms = -1;
+    return TRUE;
+  }
+  if ( PL_is_variable(t) )
+    return PL_instantiation_error(t);
+  if ( !PL_is_integer(t) )
+    return PL_type_error("timeout", t);
+  if ( !PL_get_integer(t, &i) || i < 0 )
+    return PL_domain_error("timeout", t);
+  *ms = i;
+  return TRUE;
+}
+
+static int
+get_bool(term_t t, int *b)
+{ atom_t a;
+
+  if ( PL_get_atom(t, &a) && (a == ATOM_true || a == ATOM_false) )
+  { *b = (a == ATOM_true);
+    return TRUE;
+  }
+  if ( PL_is_variable(t) )
+    return PL_instantiation_error(t);
+  return PL_type_error("bool", t);
+}
+
+/* Prolog text as UTF-8, or bytes(ByteList) as raw bytes.  The buffer
+ * lives until the enclosing PL_STRINGS_RELEASE().
+ */
+static int
+get_frame_data(term_t t, char **data, size_t *len)
+{ if ( PL_is_functor(t, FUNCTOR_bytes1) )
+  { term_t list = PL_new_term_ref();
+
+    _PL_get_arg(1, t, list);
+    return PL_get_nchars(list, len, data,
+			 CVT_LIST|BUF_STACK|REP_ISO_LATIN_1|CVT_EXCEPTION);
+  }
+  return PL_get_nchars(t, len, data,
+		       CVT_ATOM|CVT_STRING|CVT_LIST|BUF_STACK|REP_UTF8|CVT_EXCEPTION);
+}
+
+/* Strict UTF-8: no overlong forms, no surrogates, nothing above U+10FFFF */
+static int
+valid_utf8(const unsigned char *s, size_t len)
+{ const unsigned char *e = s + len;
+
+  while ( s < e )
+  { unsigned c = *s;
+
+    if ( c < 0x80 )
+    { s++;
+      continue;
+    }
+    size_t n;
+    unsigned cp, min;
+    if ( (c & 0xE0) == 0xC0 )      { n = 1; cp = c & 0x1F; min = 0x80; }
+    else if ( (c & 0xF0) == 0xE0 ) { n = 2; cp = c & 0x0F; min = 0x800; }
+    else if ( (c & 0xF8) == 0xF0 ) { n = 3; cp = c & 0x07; min = 0x10000; }
+    else return FALSE;
+    if ( (size_t)(e - s) <= n )
+      return FALSE;
+    for(size_t i = 1; i <= n; i++)
+    { if ( (s[i] & 0xC0) != 0x80 )
+	return FALSE;
+      cp = (cp << 6) | (s[i] & 0x3F);
+    }
+    if ( cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF) )
+      return FALSE;
+    s += n + 1;
+  }
+  return TRUE;
+}
+
+static int
+put_frame(term_t t, const char *data, size_t len)
+{ if ( valid_utf8((const unsigned char *)data, len) )
+    return PL_put_chars(t, PL_STRING|REP_UTF8, len, data);
+
+  term_t list = PL_new_term_ref();
+  term_t byte = PL_new_term_ref();
+
+  PL_put_nil(list);
+  for(size_t i = len; i-- > 0; )
+  { if ( !PL_put_integer(byte, (unsigned char)data[i]) ||
+	 !PL_cons_list(list, byte, list) )
+      return FALSE;
+  }
+  return PL_cons_functor(t, FUNCTOR_bytes1, list);
+}
+
+
+		 /*******************************
+		 *            WAITING           *
+		 *******************************/
+
+static int64_t
+now_us(void)
+{ struct timespec ts;
+
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (int64_t)ts.tv_sec*1000000 + ts.tv_nsec/1000;
+}
+
+/* Deadline in microseconds on the monotonic clock; -1 is never. */
+static int64_t
+deadline_after(int timeout_ms)
+{ return timeout_ms < 0 ? -1 : now_us() + (int64_t)timeout_ms*1000;
+}
+
+typedef enum
+{ WAIT_READY = 1,
+  WAIT_TIMEOUT = 0,
+  WAIT_EXCEPTION = -1           /* a signal handler raised, or zmq error raised */
+} wait_status;
+
+/* zmq_poll() over items until one is ready or the deadline passes, in
+ * slices of at most SLICE_MS with signal handling between them.
+ */
+static wait_status
+poll_until(zmq_pollitem_t *items, int n, int64_t deadline, int *ready)
+{ for(;;)
+  { long slice = SLICE_MS;
+
+    if ( deadline >= 0 )
+    { int64_t left_us = deadline - now_us();
+
+      if ( left_us <= 0 )
+      { int rc = zmq_poll(items, n, 0);   /* a last look, never a wait */
+	if ( rc > 0 )
+	{ *ready = rc;
+	  return WAIT_READY;
+	}
+	return WAIT_TIMEOUT;
+      }
+      if ( left_us < (int64_t)SLICE_MS*1000 )
+	slice = (long)((left_us + 999) / 1000);
+    }
+
+    int rc = zmq_poll(items, n, slice);
+    if ( rc > 0 )
+    { *ready = rc;
+      return WAIT_READY;
+    }
+    if ( rc < 0 && zmq_errno() != EINTR )
+    { zmq_raise("poll", PL_new_term_ref());
+      return WAIT_EXCEPTION;
+    }
+    if ( PL_handle_signals() < 0 )
+      return WAIT_EXCEPTION;
+  }
+}
+
+/* Receive one frame within the deadline.  TRUE: got it; FALSE with no
+ * exception: timed out; FALSE with an exception pending: error.
+ */
+static int
+recv_frame(zsock *s, term_t st, zmq_msg_t *msg, int timeout_ms, int64_t deadline)
+{ for(;;)
+  { if ( zmq_msg_recv(msg, s->handle, ZMQ_DONTWAIT) >= 0 )
+      return TRUE;
+
+    int e = zmq_errno();
+    if ( e == EINTR )
+    { if ( PL_handle_signals() < 0 )
+	return FALSE;
+      continue;
+    }
+    if ( e != EAGAIN )
+      return zmq_raise("recv", st);
+    if ( timeout_ms == 0 )
+      return FALSE;
+
+    zmq_pollitem_t item = { s->handle, 0, ZMQ_POLLIN, 0 };
+    int ready;
+    if ( poll_until(&item, 1, deadline, &ready) != WAIT_READY )
+      return FALSE;
+  }
+}
+
+static int
+send_frame(zsock *s, term_t st, const char *data, size_t len, int flags,
+	   int timeout_ms, int64_t deadline)
+{ for(;;)
+  { if ( zmq_send(s->handle, data, len, flags|ZMQ_DONTWAIT) >= 0 )
+      return TRUE;
+
+    int e = zmq_errno();
+    if ( e == EINTR )
+    { if ( PL_handle_signals() < 0 )
+	return FALSE;
+      continue;
+    }
+    if ( e != EAGAIN )
+      return zmq_raise("send", st);
+    if ( timeout_ms == 0 )
+      return FALSE;
+
+    zmq_pollitem_t item = { s->handle, 0, ZMQ_POLLOUT, 0 };
+    int ready;
+    if ( poll_until(&item, 1, deadline, &ready) != WAIT_READY )
+      return FALSE;
+  }
+}
+
+static int
+socket_timeout(zsock *s, int option)
+{ int    ms = -1;
+  size_t sz = sizeof(ms);
+
+  zmq_getsockopt(s->handle, option, &ms, &sz);
+  return ms;
+}
+
+
+		 /*******************************
+		 *    CONTEXT AND SOCKET LIFE   *
+		 *******************************/
+
+static foreign_t
+pl_zmq_version(term_t major, term_t minor, term_t patch)
+{ int ma, mi, pa;
+
+  zmq_version(&ma, &mi, &pa);
+  return PL_unify_integer(major, ma) &&
+	 PL_unify_integer(minor, mi) &&
+	 PL_unify_integer(patch, pa);
+}
+
+static foreign_t
+pl_zmq_context(term_t t)
+{ zctx *c = calloc(1, sizeof(*c));
+
+  if ( !c )
+    return PL_resource_error("memory");
+  if ( !(c->handle = zmq_ctx_new()) )
+  { free(c);
+    return zmq_raise("context", t);
+  }
+  zmq_ctx_set(c->handle, ZMQ_BLOCKY, 0);
+  pthread_mutex_init(&c->lock, NULL);
+  c->live = 1;
+  c->holders = 1;
+  return PL_unify_blob(t, c, sizeof(*c), &zctx_blob);
+}
+
+static foreign_t
+pl_zmq_context_close(term_t t)
+{ zctx *c;
+  int was_closed;
+
+  if ( !get_zctx(t, &c) )
+    return FALSE;
+  pthread_mutex_lock(&c->lock);
+  was_closed = c->closed;
+  c->closed = TRUE;
+  pthread_mutex_unlock(&c->lock);
+  if ( !was_closed )
+    release_zctx_ref(c, 1, 0);
+  return TRUE;
+}
+
+static foreign_t
+pl_zmq_socket(term_t tctx, term_t ttype, term_t tsock)
+{ zctx      *c;
+  atom_t     a;
+  named_int *type = NULL;
+
+  if ( !get_zctx(tctx, &c) )
+    return FALSE;
+  if ( !PL_get_atom(ttype, &a) )
+  { if ( PL_is_variable(ttype) )
+      return PL_instantiation_error(ttype);
+    return PL_type_error("atom", ttype);
+  }
+  for(named_int *t = socket_types; t->name; t++)
+  { if ( t->atom == a )
+    { type = t;
+      break;
+    }
+  }
+  if ( !type )
+    return PL_domain_error("zmq_socket_type", ttype);
+
+  zsock *s = calloc(1, sizeof(*s));
+  if ( !s )
+    return PL_resource_error("memory");
+
+  pthread_mutex_lock(&c->lock);
+  if ( c->closed )
+  { pthread_mutex_unlock(&c->lock);
+    free(s);
+    return PL_existence_error("zmq_context", tctx);
+  }
+  c->live++;                    /* the context cannot end under us now */
+  c->holders++;
+  void *h = c->handle;
+  pthread_mutex_unlock(&c->lock);
+
+  if ( !(s->handle = zmq_socket(h, type->value)) )
+  { int rc = zmq_raise("socket", ttype);
+
+    release_zctx_ref(c, 1, 1);
+    free(s);
+    return rc;
+  }
+  int linger = 0;
+  zmq_setsockopt(s->handle, ZMQ_LINGER, &linger, sizeof(linger));
+  s->ctx   = c;
+  s->owner = PL_thread_self();
+  s->type  = type->value;
+  return PL_unify_blob(tsock, s, sizeof(*s), &zsock_blob);
+}
+
+static foreign_t
+pl_zmq_close(term_t t)
+{ void      *data;
+  PL_blob_t *type;
+
+  if ( PL_get_blob(t, &data, NULL, &type) && type == &zsock_blob )
+  { zsock *s = data;
+
+    if ( !s->handle )           /* closing twice is harmless */
+      return TRUE;
+    if ( s->owner != PL_thread_self() )
+      return PL_permission_error("close", "zmq_socket", t);
+    close_zsock(s);
+    return TRUE;
+  }
+  if ( PL_is_variable(t) )
+    return PL_instantiation_error(t);
+  return PL_type_error("zmq_socket", t);
+}
+
+typedef int (*endpoint_fn)(void *socket, const char *endpoint);
+
+static int
+endpoint_call(term_t ts, term_t te, endpoint_fn fn, const char *op)
+{ zsock *s;
+  char  *ep;
+  int    rc;
+
+  if ( !get_zsock(ts, &s) )
+    return FALSE;
+  PL_STRINGS_MARK();
+  rc = PL_get_chars(te, &ep, CVT_ATOM|CVT_STRING|BUF_STACK|REP_UTF8|CVT_EXCEPTION);
+  if ( rc && fn(s->handle, ep) != 0 )
+    rc = zmq_raise(op, te);
+  PL_STRINGS_RELEASE();
+  return rc;
+}
+
+static foreign_t
+pl_zmq_bind(term_t s, term_t e)
+{ return endpoint_call(s, e, zmq_bind, "bind");
+}
+
+static foreign_t
+pl_zmq_connect(term_t s, term_t e)
+{ return endpoint_call(s, e, zmq_connect, "connect");
+}
+
+static foreign_t
+pl_zmq_unbind(term_t s, term_t e)
+{ return endpoint_call(s, e, zmq_unbind, "unbind");
+}
+
+static foreign_t
+pl_zmq_disconnect(term_t s, term_t e)
+{ return endpoint_call(s, e, zmq_disconnect, "disconnect");
+}
+
+
+		 /*******************************
+		 *           OPTIONS            *
+		 *******************************/
+
+typedef enum
+{ ZOPT_INT,                      /* integer */
+  ZOPT_INT64,                    /* integer, int64_t in libzmq */
+  ZOPT_BOOL,                     /* true/false, int 0/1 in libzmq */
+  ZOPT_TIMEOUT,                  /* non-negative integer ms or infinite (-1) */
+  ZOPT_BYTES,                    /* text or bytes(List) */
+  ZOPT_ENDPOINT,                 /* read-only text */
+  ZOPT_TYPE                      /* read-only socket type */
+} opt_kind;
+
+#define ZOPT_R 1
+#define ZOPT_W 2
+
+typedef struct zopt
+{ const char *name;
+  int         id;
+  opt_kind    kind;
+  int         access;
+  atom_t      atom;
+} zopt;
+
+static zopt socket_options[] =
+{ { "linger",            ZMQ_LINGER,            ZOPT_TIMEOUT,  ZOPT_R|ZOPT_W, 0 },
+  { "sndhwm",            ZMQ_SNDHWM,            ZOPT_INT,      ZOPT_R|ZOPT_W, 0 },
+  { "rcvhwm",            ZMQ_RCVHWM,            ZOPT_INT,      ZOPT_R|ZOPT_W, 0 },
+  { "conflate",          ZMQ_CONFLATE,          ZOPT_BOOL,     ZOPT_R|ZOPT_W, 0 },
+  { "subscribe",         ZMQ_SUBSCRIBE,         ZOPT_BYTES,    ZOPT_W,       0 },
+  { "unsubscribe",       ZMQ_UNSUBSCRIBE,       ZOPT_BYTES,    ZOPT_W,       0 },
+  { "routing_id",        ZMQ_ROUTING_ID,        ZOPT_BYTES,    ZOPT_R|ZOPT_W, 0 },
+  { "identity",          ZMQ_IDENTITY,          ZOPT_BYTES,    ZOPT_R|ZOPT_W, 0 },
+  { "rcvtimeo",          ZMQ_RCVTIMEO,          ZOPT_TIMEOUT,  ZOPT_R|ZOPT_W, 0 },
+  { "sndtimeo",          ZMQ_SNDTIMEO,          ZOPT_TIMEOUT,  ZOPT_R|ZOPT_W, 0 },
+  { "immediate",         ZMQ_IMMEDIATE,         ZOPT_BOOL,     ZOPT_R|ZOPT_W, 0 },
+  { "reconnect_ivl",     ZMQ_RECONNECT_IVL,     ZOPT_INT,      ZOPT_R|ZOPT_W, 0 },
+  { "reconnect_ivl_max", ZMQ_RECONNECT_IVL_MAX, ZOPT_INT,      ZOPT_R|ZOPT_W, 0 },
+  { "heartbeat_ivl",     ZMQ_HEARTBEAT_IVL,     ZOPT_INT,      ZOPT_R|ZOPT_W, 0 },
+  { "heartbeat_timeout", ZMQ_HEARTBEAT_TIMEOUT, ZOPT_INT,      ZOPT_R|ZOPT_W, 0 },
+  { "heartbeat_ttl",     ZMQ_HEARTBEAT_TTL,     ZOPT_INT,      ZOPT_R|ZOPT_W, 0 },
+  { "maxmsgsize",        ZMQ_MAXMSGSIZE,        ZOPT_INT64,    ZOPT_R|ZOPT_W, 0 },
+  { "router_mandatory",  ZMQ_ROUTER_MANDATORY,  ZOPT_BOOL,     ZOPT_W,       0 },
+  { "req_relaxed",       ZMQ_REQ_RELAXED,       ZOPT_BOOL,     ZOPT_W,       0 },
+  { "req_correlate",     ZMQ_REQ_CORRELATE,     ZOPT_BOOL,     ZOPT_W,       0 },
+  { "rcvmore",           ZMQ_RCVMORE,           ZOPT_BOOL,     ZOPT_R,       0 },
+  { "last_endpoint",     ZMQ_LAST_ENDPOINT,     ZOPT_ENDPOINT, ZOPT_R,       0 },
+  { "type",              ZMQ_TYPE,              ZOPT_TYPE,     ZOPT_R,       0 },
+  { NULL,                0,                     ZOPT_INT,      0,           0 }
+};
+
+static int
+get_option(term_t t, int access, zopt **op)
+{ atom_t a;
+
+  if ( !PL_get_atom(t, &a) )
+  { if ( PL_is_variable(t) )
+      return PL_instantiation_error(t);
+    return PL_type_error("atom", t);
+  }
+  for(zopt *o = socket_options; o->name; o++)
+  { if ( o->atom == a )
+    { if ( !(o->access & access) )
+	return PL_permission_error(access == ZOPT_W ? "modify" : "access",
+				   "zmq_option", t);
+      *op = o;
+      return TRUE;
+    }
+  }
+  return PL_domain_error("zmq_option", t);
+}
+
+/* Option-Value, the culprit of a refused setsockopt */
+static int
+option_culprit(term_t opt, term_t value, term_t culprit)
+{ return PL_cons_functor(culprit, FUNCTOR_minus2, opt, value);
+}
+
+static foreign_t
+pl_zmq_setsockopt(term_t ts, term_t topt, term_t tval)
+{ zsock *s;
+  zopt  *o;
+  int    rc = -1;
+
+  if ( !get_zsock(ts, &s) || !get_option(topt, ZOPT_W, &o) )
+    return FALSE;
+
+  switch(o->kind)
+  { case ZOPT_INT:
+    { int v;
+      if ( !PL_get_integer_ex(tval, &v) )
+	return FALSE;
+      rc = zmq_setsockopt(s->handle, o->id, &v, sizeof(v));
+      break;
+    }
+    case ZOPT_INT64:
+    { int64_t v;
+      if ( !PL_get_int64_ex(tval, &v) )
+	return FALSE;
+      rc = zmq_setsockopt(s->handle, o->id, &v, sizeof(v));
+      break;
+    }
+    case ZOPT_BOOL:
+    { int v;
+      if ( !get_bool(tval, &v) )
+	return FALSE;
+      rc = zmq_setsockopt(s->handle, o->id, &v, sizeof(v));
+      break;
+    }
+    case ZOPT_TIMEOUT:
+    { int v;
+      if ( !get_timeout(tval, &v) )
+	return FALSE;
+      rc = zmq_setsockopt(s->handle, o->id, &v, sizeof(v));
+      break;
+    }
+    case ZOPT_BYTES:
+    { char  *data;
+      size_t len;
+      int    ok;
+      PL_STRINGS_MARK();
+      ok = get_frame_data(tval, &data, &len);
+      if ( ok )
+	rc = zmq_setsockopt(s->handle, o->id, data, len);
+      PL_STRINGS_RELEASE();
+      if ( !ok )
+	return FALSE;
+      break;
+    }
+    case ZOPT_ENDPOINT:
+    case ZOPT_TYPE:
+      break;                    /* read-only: refused by get_option() */
+  }
+  if ( rc != 0 )
+  { term_t culprit = PL_new_term_ref();
+    return option_culprit(topt, tval, culprit) && zmq_raise("setsockopt", culprit);
+  }
+  return TRUE;
+}
+
+static foreign_t
+pl_zmq_getsockopt(term_t ts, term_t topt, term_t tval)
+{ zsock *s;
+  zopt  *o;
+
+  if ( !get_zsock(ts, &s) || !get_option(topt, ZOPT_R, &o) )
+    return FALSE;
+
+  switch(o->kind)
+  { case ZOPT_INT:
+    case ZOPT_BOOL:
+    case ZOPT_TIMEOUT:
+    case ZOPT_TYPE:
+    { int    v;
+      size_t sz = sizeof(v);
+      if ( zmq_getsockopt(s->handle, o->id, &v, &sz) != 0 )
+	return zmq_raise("getsockopt", topt);
+      if ( o->kind == ZOPT_BOOL )
+	return PL_unify_atom(tval, v ? ATOM_true : ATOM_false);
+      if ( o->kind == ZOPT_TIMEOUT && v < 0 )
+	return PL_unify_atom(tval, ATOM_infinite);
+      if ( o->kind == ZOPT_TYPE )
+	return PL_unify_atom_chars(tval, socket_type_name(v));
+      return PL_unify_integer(tval, v);
+    }
+    case ZOPT_INT64:
+    { int64_t v;
+      size_t  sz = sizeof(v);
+      if ( zmq_getsockopt(s->handle, o->id, &v, &sz) != 0 )
+	return zmq_raise("getsockopt", topt);
+      return PL_unify_int64(tval, v);
+    }
+    case ZOPT_BYTES:
+    case ZOPT_ENDPOINT:
+    { char   buf[1024];
+      size_t sz = sizeof(buf);
+      term_t v = PL_new_term_ref();
+      if ( zmq_getsockopt(s->handle, o->id, buf, &sz) != 0 )
+	return zmq_raise("getsockopt", topt);
+      if ( o->kind == ZOPT_ENDPOINT && sz > 0 )
+	sz--;                   /* libzmq counts the terminating NUL */
+      return put_frame(v, buf, sz) && PL_unify(tval, v);
+    }
+  }
+  return FALSE;
+}
+
+
+		 /*******************************
+		 *        SEND AND RECEIVE      *
+		 *******************************/
+
+static int
+get_send_flags(term_t options, int *flags)
+{ term_t tail = PL_copy_term_ref(options);
+  term_t head = PL_new_term_ref();
+  atom_t a;
+
+  *flags = 0;
+  while ( PL_get_list(tail, head, tail) )
+  { if ( PL_get_atom(head, &a) && a == ATOM_more )
+      *flags |= ZMQ_SNDMORE;
+    else if ( PL_get_atom(head, &a) && a == ATOM_dontwait )
+      *flags |= ZMQ_DONTWAIT;
+    else if ( PL_is_variable(head) )
+      return PL_instantiation_error(head);
+    else
+      return PL_domain_error("zmq_send_option", head);
+  }
+  return PL_get_nil_ex(tail);
+}
+
+static int
+send_data(term_t ts, term_t tdata, int flags)
+{ zsock *s;
+  char  *data;
+  size_t len;
+  int    rc;
+
+  if ( !get_zsock(ts, &s) )
+    return FALSE;
+  int timeout = (flags & ZMQ_DONTWAIT) ? 0 : socket_timeout(s, ZMQ_SNDTIMEO);
+
+  PL_STRINGS_MARK();
+  rc = get_frame_data(tdata, &data, &len) &&
+       send_frame(s, ts, data, len, flags & ZMQ_SNDMORE, timeout,
+		  deadline_after(timeout));
+  PL_STRINGS_RELEASE();
+  return rc;
+}
+
+static foreign_t
+pl_zmq_send2(term_t s, term_t data)
+{ return send_data(s, data, 0);
+}
+
+static foreign_t
+pl_zmq_send3(term_t s, term_t data, term_t options)
+{ int flags;
+
+  return get_send_flags(options, &flags) && send_data(s, data, flags);
+}
+
+static int
+recv_data(term_t ts, term_t tdata, int timeout, int have_timeout)
+{ zsock    *s;
+  zmq_msg_t msg;
+  int       rc;
+
+  if ( !get_zsock(ts, &s) )
+    return FALSE;
+  if ( !have_timeout )
+    timeout = socket_timeout(s, ZMQ_RCVTIMEO);
+
+  zmq_msg_init(&msg);
+  rc = recv_frame(s, ts, &msg, timeout, deadline_after(timeout));
+  if ( rc )
+  { term_t v = PL_new_term_ref();
+    rc = put_frame(v, zmq_msg_data(&msg), zmq_msg_size(&msg)) &&
+	 PL_unify(tdata, v);
+  }
+  zmq_msg_close(&msg);
+  return rc;
+}
+
+static foreign_t
+pl_zmq_recv2(term_t s, term_t data)
+{ return recv_data(s, data, -1, FALSE);
+}
+
+static foreign_t
+pl_zmq_recv3(term_t s, term_t data, term_t ttimeout)
+{ int timeout;
+
+  return get_timeout(ttimeout, &timeout) && recv_data(s, data, timeout, TRUE);
+}
+
+/* All frames are converted before the first is sent, so a bad frame
+ * never leaves half a message on the wire.
+ */
+static foreign_t
+pl_zmq_send_multipart(term_t ts, term_t frames)
+{ zsock *s;
+  size_t n;
+  int    rc = TRUE;
+
+  if ( !get_zsock(ts, &s) )
+    return FALSE;
+  if ( PL_skip_list(frames, 0, &n) != PL_LIST || n == 0 )
+  { if ( PL_is_variable(frames) )
+      return PL_instantiation_error(frames);
+    return PL_type_error("non_empty_list", frames);
+  }
+
+  char  **data = malloc(n * sizeof(char *));
+  size_t *len  = malloc(n * sizeof(size_t));
+  if ( !data || !len )
+  { free(data);
+    free(len);
+    return PL_resource_error("memory");
+  }
+
+  PL_STRINGS_MARK();
+  term_t tail = PL_copy_term_ref(frames);
+  term_t head = PL_new_term_ref();
+  for(size_t i = 0; rc && i < n; i++)
+  { if ( !PL_get_list(tail, head, tail) )
+      rc = PL_type_error("list", frames);
+    else
+      rc = get_frame_data(head, &data[i], &len[i]);
+  }
+  if ( rc )
+  { int     timeout  = socket_timeout(s, ZMQ_SNDTIMEO);
+    int64_t deadline = deadline_after(timeout);
+
+    for(size_t i = 0; rc && i < n; i++)
+      rc = send_frame(s, ts, data[i], len[i], i+1 < n ? ZMQ_SNDMORE : 0,
+		      timeout, deadline);
+  }
+  PL_STRINGS_RELEASE();
+  free(data);
+  free(len);
+  return rc;
+}
+
+/* Parts of a multipart message arrive together: once the first frame is
+ * in, the others are too.
+ */
+static foreign_t
+pl_zmq_recv_multipart(term_t ts, term_t tframes, term_t ttimeout)
+{ zsock    *s;
+  int       timeout;
+  int64_t   deadline;
+  zmq_msg_t msg;
+  int       rc, more;
+  term_t    list = PL_new_term_ref();
+  term_t    tail = PL_copy_term_ref(list);
+  term_t    head = PL_new_term_ref();
+  term_t    frame = PL_new_term_ref();
+
+  if ( !get_zsock(ts, &s) || !get_timeout(ttimeout, &timeout) )
+    return FALSE;
+  deadline = deadline_after(timeout);
+
+  zmq_msg_init(&msg);
+  rc = recv_frame(s, ts, &msg, timeout, deadline);
+  while ( rc )
+  { more = zmq_msg_more(&msg);
+    rc = PL_unify_list(tail, head, tail) &&
+	 put_frame(frame, zmq_msg_data(&msg), zmq_msg_size(&msg)) &&
+	 PL_unify(head, frame);
+    if ( !more )
+      break;
+    if ( rc )
+      rc = recv_frame(s, ts, &msg, -1, -1);
+  }
+  zmq_msg_close(&msg);
+  return rc && PL_unify_nil(tail) && PL_unify(tframes, list);
+}
+
+
+		 /*******************************
+		 *             POLL             *
+		 *******************************/
+
+static int
+get_poll_events(term_t t, short *events)
+{ atom_t a;
+
+  if ( PL_get_atom(t, &a) )
+  { if ( a == ATOM_in )  { *events |= ZMQ_POLLIN;  return TRUE; }
+    if ( a == ATOM_out ) { *events |= ZMQ_POLLOUT; return TRUE; }
+    return PL_domain_error("zmq_poll_event", t);
+  }
+  if ( PL_is_variable(t) )
+    return PL_instantiation_error(t);
+
+  term_t tail = PL_copy_term_ref(t);
+  term_t head = PL_new_term_ref();
+  while ( PL_get_list(tail, head, tail) )
+  { if ( !PL_get_atom(head, &a) || (a != ATOM_in && a != ATOM_out) )
+      return PL_domain_error("zmq_poll_event", head);
+    *events |= (a == ATOM_in ? ZMQ_POLLIN : ZMQ_POLLOUT);
+  }
+  if ( !PL_get_nil(tail) )
+    return PL_type_error("zmq_poll_events", t);
+  if ( *events == 0 )
+    return PL_domain_error("zmq_poll_events", t);
+  return TRUE;
+}
+
+static int
+put_ready_events(term_t t, short revents)
+{ PL_put_nil(t);
+  term_t a = PL_new_term_ref();
+
+  if ( revents & ZMQ_POLLOUT )
+  { PL_put_atom(a, ATOM_out);
+    if ( !PL_cons_list(t, a, t) )
+      return FALSE;
+  }
+  if ( revents & ZMQ_POLLIN )
+  { PL_put_atom(a, ATOM_in);
+    if ( !PL_cons_list(t, a, t) )
+      return FALSE;
+  }
+  return TRUE;
+}
+
+static foreign_t
+pl_zmq_poll(term_t titems, term_t ttimeout, term_t tready)
+{ size_t         n;
+  int            timeout, ready = 0, rc = TRUE;
+  zmq_pollitem_t stack_items[POLL_STACK_ITEMS];
+  int            stack_plain[POLL_STACK_ITEMS];
+  zmq_pollitem_t *items = stack_items;
+  int            *plain = stack_plain;
+
+  if ( PL_skip_list(titems, 0, &n) != PL_LIST )
+  { if ( PL_is_variable(titems) )
+      return PL_instantiation_error(titems);
+    return PL_type_error("list", titems);
+  }
+  if ( !get_timeout(ttimeout, &timeout) )
+    return FALSE;
+  if ( n > POLL_STACK_ITEMS )
+  { items = malloc(n * sizeof(*items));
+    plain = malloc(n * sizeof(*plain));
+    if ( !items || !plain )
+    { free(items);
+      free(plain);
+      return PL_resource_error("memory");
+    }
+  }
+
+  term_t sockets = PL_new_term_refs((int)(n ? n : 1));
+  term_t tail = PL_copy_term_ref(titems);
+  term_t head = PL_new_term_ref();
+  term_t ev   = PL_new_term_ref();
+  for(size_t i = 0; rc && i < n; i++)
+  { zsock *s;
+    short  events = 0;
+
+    rc = PL_get_list(tail, head, tail);
+    if ( rc && PL_is_functor(head, FUNCTOR_minus2) )
+    { _PL_get_arg(1, head, sockets+i);
+      _PL_get_arg(2, head, ev);
+      rc = get_zsock(sockets+i, &s) && get_poll_events(ev, &events);
+      plain[i] = FALSE;
+    } else if ( rc )
+    { rc = PL_put_term(sockets+i, head) && get_zsock(sockets+i, &s);
+      events = ZMQ_POLLIN;
+      plain[i] = TRUE;
+    }
+    if ( rc )
+    { items[i].socket  = s->handle;
+      items[i].fd      = 0;
+      items[i].events  = events;
+      items[i].revents = 0;
+    }
+  }
+
+  if ( rc )
+  { wait_status w = poll_until(items, (int)n, deadline_after(timeout), &ready);
+
+    rc = (w != WAIT_EXCEPTION);
+    if ( w == WAIT_TIMEOUT )
+      ready = 0;
+  }
+  if ( rc )
+  { term_t list = PL_new_term_ref();
+    term_t item = PL_new_term_ref();
+    term_t evs  = PL_new_term_ref();
+
+    PL_put_nil(list);
+    for(size_t i = n; rc && i-- > 0; )
+    { short revents = items[i].revents & items[i].events;
+
+      if ( !ready || !revents )
+	continue;
+      if ( plain[i] )
+	rc = PL_put_term(item, sockets+i);
+      else
+	rc = put_ready_events(evs, revents) &&
+	     PL_cons_functor(item, FUNCTOR_minus2, sockets+i, evs);
+      rc = rc && PL_cons_list(list, item, list);
+    }
+    rc = rc && PL_unify(tready, list);
+  }
+  if ( items != stack_items )
+  { free(items);
+    free(plain);
+  }
+  return rc;
+}
+
+
+		 /*******************************
+		 *           INSTALL            *
+		 *******************************/
+
+install_t
+install_zmq4pl(void)
+{ ATOM_infinite = PL_new_atom("infinite");
+  ATOM_true     = PL_new_atom("true");
+  ATOM_false    = PL_new_atom("false");
+  ATOM_more     = PL_new_atom("more");
+  ATOM_dontwait = PL_new_atom("dontwait");
+  ATOM_in       = PL_new_atom("in");
+  ATOM_out      = PL_new_atom("out");
+  FUNCTOR_bytes1     = PL_new_functor(PL_new_atom("bytes"), 1);
+  FUNCTOR_minus2     = PL_new_functor(PL_new_atom("-"), 2);
+  FUNCTOR_error2     = PL_new_functor(PL_new_atom("error"), 2);
+  FUNCTOR_zmq_error3 = PL_new_functor(PL_new_atom("zmq_error"), 3);
+  for(named_int *t = socket_types; t->name; t++)
+    t->atom = PL_new_atom(t->name);
+  for(zopt *o = socket_options; o->name; o++)
+    o->atom = PL_new_atom(o->name);
+
+  PL_register_foreign("zmq_version",        3, pl_zmq_version,        0);
+  PL_register_foreign("zmq_context",        1, pl_zmq_context,        0);
+  PL_register_foreign("zmq_context_close",  1, pl_zmq_context_close,  0);
+  PL_register_foreign("zmq_socket",         3, pl_zmq_socket,         0);
+  PL_register_foreign("zmq_close",          1, pl_zmq_close,          0);
+  PL_register_foreign("zmq_bind",           2, pl_zmq_bind,           0);
+  PL_register_foreign("zmq_connect",        2, pl_zmq_connect,        0);
+  PL_register_foreign("zmq_unbind",         2, pl_zmq_unbind,         0);
+  PL_register_foreign("zmq_disconnect",     2, pl_zmq_disconnect,     0);
+  PL_register_foreign("zmq_setsockopt",     3, pl_zmq_setsockopt,     0);
+  PL_register_foreign("zmq_getsockopt",     3, pl_zmq_getsockopt,     0);
+  PL_register_foreign("zmq_send",           2, pl_zmq_send2,          0);
+  PL_register_foreign("zmq_send",           3, pl_zmq_send3,          0);
+  PL_register_foreign("zmq_recv",           2, pl_zmq_recv2,          0);
+  PL_register_foreign("zmq_recv",           3, pl_zmq_recv3,          0);
+  PL_register_foreign("zmq_send_multipart", 2, pl_zmq_send_multipart, 0);
+  PL_register_foreign("zmq_recv_multipart", 3, pl_zmq_recv_multipart, 0);
+  PL_register_foreign("zmq_poll",           3, pl_zmq_poll,           0);
+}

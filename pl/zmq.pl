@@ -1,0 +1,423 @@
+:- module(zmq,
+          [ zmq_version/3,              % -Major, -Minor, -Patch
+            zmq_context/1,              % -Context
+            zmq_context_close/1,        % +Context
+            with_zmq_context/1,         % :Goal
+            zmq_socket/3,               % +Context, +Type, -Socket
+            zmq_close/1,                % +Socket
+            with_zmq_socket/3,          % +Context, +Type, :Goal
+            zmq_bind/2,                 % +Socket, +Endpoint
+            zmq_bind/3,                 % +Socket, +Endpoint, -Bound
+            zmq_connect/2,              % +Socket, +Endpoint
+            zmq_unbind/2,               % +Socket, +Endpoint
+            zmq_disconnect/2,           % +Socket, +Endpoint
+            zmq_setsockopt/3,           % +Socket, +Option, +Value
+            zmq_getsockopt/3,           % +Socket, +Option, -Value
+            zmq_send/2,                 % +Socket, +Data
+            zmq_send/3,                 % +Socket, +Data, +Options
+            zmq_recv/2,                 % +Socket, -Data
+            zmq_recv/3,                 % +Socket, -Data, +TimeoutMs
+            zmq_send_multipart/2,       % +Socket, +Frames
+            zmq_recv_multipart/3,       % +Socket, -Frames, +TimeoutMs
+            zmq_poll/3,                 % +Items, +TimeoutMs, -Ready
+            zmq_send_json/2,            % +Socket, +JSON
+            zmq_recv_json/3,            % +Socket, -JSON, +TimeoutMs
+            zmq_recv_json/4,            % +Socket, -JSON, +TimeoutMs, +Options
+            json_compact_string/2       % +JSON, -String
+          ]).
+:- use_module(library(http/json), [json_read_dict/3]).
+:- use_module(library(error), [type_error/2, domain_error/2, syntax_error/1]).
+:- use_module(library(apply), [maplist/2]).
+
+/** <module> ZeroMQ for SWI-Prolog
+
+This module binds the real libzmq (4.3) through the foreign library
+`c/zmq4pl.c`, built by `make setup` into `build/lib/zmq4pl.so`. It is how a
+cpop team talks to the simulator (`docs/protocol.md`): the controller thread
+of `agent.pl` connects a `dealer` socket to the simulator's `router`,
+reads frames with zmq_recv_json/3 and answers with zmq_send_json/2, and
+uses zmq_poll/3 when it waits on more than one socket. ZeroMQ reconnects by
+itself, so a restarted simulator is found again (see the `reconnect_ivl`
+option); a receive with a time-out lets the controller notice silence.
+
+Contexts and sockets are blobs. A context is terminated when it has been
+closed (or garbage collected) and its last socket has been closed; sockets
+have `linger` 0, so this never blocks. A socket belongs to the thread that
+created it: using it from another thread raises a `permission_error`.
+Closing a socket twice is harmless; using a closed socket raises an
+`existence_error`.
+
+Frames are text: a string, atom or code list is sent as UTF-8, and a frame
+received that is valid UTF-8 is returned as a string. Other bytes (the
+identity a `router` generates for an anonymous peer, say) are
+`bytes(ByteList)`, which can be sent back as they are.
+
+Blocking calls (receive, send when the high-water mark is reached, poll)
+wait in slices of at most 25 ms and handle signals in between, so
+thread_signal/2 and call_with_time_limit/2 interrupt them at once.
+
+Every libzmq failure raises error(zmq_error(Operation, Message, Culprit), _),
+Message being libzmq's text for the errno, e.g.
+`zmq_error(connect, 'Invalid argument', "tcp://nowhere")`.
+*/
+
+:- meta_predicate
+    with_zmq_context(1),
+    with_zmq_socket(+, +, 1).
+
+:- multifile user:file_search_path/2.
+:- dynamic user:file_search_path/2.
+
+:- prolog_load_context(directory, Dir),
+   atom_concat(Dir, '/../build/lib', Lib),
+   (   user:file_search_path(cpop_lib, Lib)
+   ->  true
+   ;   assertz(user:file_search_path(cpop_lib, Lib))
+   ).
+
+:- use_foreign_library(cpop_lib(zmq4pl)).
+
+%!  zmq_version(-Major, -Minor, -Patch) is det.
+%
+%   The version of the libzmq this module runs on.
+
+%!  zmq_context(-Context) is det.
+%
+%   A new ZeroMQ context. One per process is the usual, but contexts
+%   are cheap to make and to close.
+%
+%   @error zmq_error(context, Message, _) if libzmq refuses.
+
+%!  zmq_context_close(+Context) is det.
+%
+%   No more sockets may be made in Context; it is terminated as soon as
+%   its last socket is closed (at once if it has none). Closing twice is
+%   harmless. Without this call a context ends when it is garbage
+%   collected and its sockets are closed.
+%
+%   @error type_error(zmq_context, Context) if Context is not one.
+
+%!  with_zmq_context(:Goal) is semidet.
+%
+%   call(Goal, Context) with a fresh context, closed when Goal exits,
+%   fails or raises.
+
+with_zmq_context(Goal) :-
+    setup_call_cleanup(
+        zmq_context(Context),
+        call(Goal, Context),
+        zmq_context_close(Context)).
+
+%!  zmq_socket(+Context, +Type, -Socket) is det.
+%
+%   A new socket of Type: one of `pair`, `req`, `rep`, `dealer`,
+%   `router`, `pub`, `sub`, `push`, `pull`, `xpub`, `xsub`. Its
+%   `linger` is 0. Only the calling thread may use it.
+%
+%   @error domain_error(zmq_socket_type, Type) for an unknown type.
+%   @error existence_error(zmq_context, Context) if Context is closed.
+%   @error type_error(zmq_context, Context) if Context is not one.
+
+%!  zmq_close(+Socket) is det.
+%
+%   Close Socket. Closing a closed socket does nothing.
+%
+%   @error permission_error(close, zmq_socket, Socket) from a thread
+%   other than the creator.
+%   @error type_error(zmq_socket, Socket) if Socket is not one.
+
+%!  with_zmq_socket(+Context, +Type, :Goal) is semidet.
+%
+%   call(Goal, Socket) with a new socket of Type, closed when Goal
+%   exits, fails or raises.
+
+with_zmq_socket(Context, Type, Goal) :-
+    setup_call_cleanup(
+        zmq_socket(Context, Type, Socket),
+        call(Goal, Socket),
+        zmq_close(Socket)).
+
+%!  zmq_bind(+Socket, +Endpoint) is det.
+%!  zmq_connect(+Socket, +Endpoint) is det.
+%!  zmq_unbind(+Socket, +Endpoint) is det.
+%!  zmq_disconnect(+Socket, +Endpoint) is det.
+%
+%   Bind, connect, unbind or disconnect Socket at Endpoint (atom or
+%   string), e.g. `'tcp://127.0.0.1:5555'` or `'inproc://frames'`. A tcp
+%   connect succeeds before the peer is there: ZeroMQ keeps trying every
+%   `reconnect_ivl` ms.
+%
+%   @error zmq_error(Operation, Message, Endpoint) if libzmq refuses the
+%   endpoint (malformed, unknown transport, address in use, ...).
+%   @error existence_error(zmq_socket, Socket) if Socket is closed.
+%   @error permission_error(use, zmq_socket, Socket) from a thread other
+%   than the creator.
+
+%!  zmq_bind(+Socket, +Endpoint, -Bound) is det.
+%
+%   Bind Socket at Endpoint and unify Bound with the endpoint actually
+%   bound, as a string. Binding `'tcp://127.0.0.1:*'` picks a free port,
+%   which Bound tells.
+%
+%   @error as zmq_bind/2.
+
+zmq_bind(Socket, Endpoint, Bound) :-
+    zmq_bind(Socket, Endpoint),
+    zmq_getsockopt(Socket, last_endpoint, Bound).
+
+%!  zmq_setsockopt(+Socket, +Option, +Value) is det.
+%!  zmq_getsockopt(+Socket, +Option, -Value) is det.
+%
+%   Set or read a socket option. Options and their values:
+%
+%     | `linger`, `rcvtimeo`, `sndtimeo` | ms (integer >= 0) or `infinite` |
+%     | `sndhwm`, `rcvhwm` | messages (integer, 0 is no limit) |
+%     | `reconnect_ivl`, `reconnect_ivl_max` | ms (integer) |
+%     | `heartbeat_ivl`, `heartbeat_timeout`, `heartbeat_ttl` | ms (integer) |
+%     | `maxmsgsize` | bytes (integer, -1 is no limit) |
+%     | `conflate`, `immediate` | `true` or `false` |
+%     | `router_mandatory`, `req_relaxed`, `req_correlate` | `true` or `false`, set only |
+%     | `subscribe`, `unsubscribe` | prefix (text or bytes(List)), set only |
+%     | `routing_id` (alias `identity`) | text or bytes(List) |
+%     | `rcvmore` | `true` or `false`, read only |
+%     | `last_endpoint` | string, read only |
+%     | `type` | the socket type, read only |
+%
+%   `rcvtimeo` and `sndtimeo` are the time-outs of zmq_recv/2, zmq_send/2
+%   and zmq_send_multipart/2.
+%
+%   @error domain_error(zmq_option, Option) for an unknown option.
+%   @error permission_error(modify, zmq_option, Option) for a read-only
+%   option, permission_error(access, zmq_option, Option) for a set-only
+%   one.
+%   @error type_error(Type, Value) for a value of the wrong type.
+%   @error zmq_error(setsockopt, Message, Option-Value) if libzmq refuses
+%   the value (out of range, or not for this socket type).
+
+%!  zmq_send(+Socket, +Data) is semidet.
+%!  zmq_send(+Socket, +Data, +Options) is semidet.
+%
+%   Send one frame. Data is a string, atom or code list (sent as UTF-8)
+%   or bytes(ByteList). Options is a list of `more` (more frames of the
+%   same message follow) and `dontwait` (do not wait when the socket
+%   cannot take the frame now). Fails if the frame could not be queued
+%   within the socket's `sndtimeo` (by default it waits as long as it
+%   takes), or at once with `dontwait`.
+%
+%   @error zmq_error(send, Message, Socket) if libzmq refuses (e.g. a
+%   `req` socket sending twice: 'Operation cannot be accomplished in
+%   current state').
+%   @error domain_error(zmq_send_option, Option) for an unknown option.
+
+%!  zmq_recv(+Socket, -Data) is semidet.
+%!  zmq_recv(+Socket, -Data, +TimeoutMs) is semidet.
+%
+%   Receive one frame: a string, or bytes(ByteList) if it is not valid
+%   UTF-8. Fails if none came within TimeoutMs milliseconds (an integer
+%   >= 0, or `infinite`); zmq_recv/2 waits the socket's `rcvtimeo`
+%   (by default forever). Of a multipart message this is one frame; the
+%   `rcvmore` option says whether more follow.
+%
+%   @error domain_error(timeout, TimeoutMs), type_error(timeout,
+%   TimeoutMs) for a bad time-out.
+%   @error zmq_error(recv, Message, Socket) if libzmq refuses (e.g. a
+%   `req` socket receiving before sending).
+
+%!  zmq_send_multipart(+Socket, +Frames) is semidet.
+%
+%   Send the non-empty list Frames as one message (as zmq_send/2 for
+%   each frame). All frames are checked before the first is sent. On a
+%   `router` the first frame is the peer's identity.
+%
+%   @error type_error(non_empty_list, Frames) if Frames is not one.
+
+%!  zmq_recv_multipart(+Socket, -Frames, +TimeoutMs) is semidet.
+%
+%   Receive a whole message, as a list of frames (see zmq_recv/3). On a
+%   `router` the first frame is the sender's identity. Fails if nothing
+%   came within TimeoutMs.
+
+%!  zmq_poll(+Items, +TimeoutMs, -Ready) is det.
+%
+%   Wait up to TimeoutMs (or `infinite`) until one of Items is ready.
+%   An item is a Socket (ready when it has input) or Socket-Events,
+%   Events being `in`, `out` or a list of them. Ready holds, in the order
+%   of Items, each ready Socket, and for a Socket-Events item
+%   Socket-ReadyEvents (a list). Ready is `[]` on time-out.
+%
+%   @error domain_error(zmq_poll_event, Event) for an unknown event.
+
+%!  zmq_send_json(+Socket, +JSON) is semidet.
+%
+%   Send JSON as one frame of compact JSON text (no spaces), see
+%   json_compact_string/2. Fails as zmq_send/2.
+%
+%   @error type_error(json_term, Term) for a term that is not JSON.
+
+zmq_send_json(Socket, JSON) :-
+    json_compact_string(JSON, String),
+    zmq_send(Socket, String).
+
+%!  zmq_recv_json(+Socket, -JSON, +TimeoutMs) is semidet.
+%!  zmq_recv_json(+Socket, -JSON, +TimeoutMs, +Options) is semidet.
+%
+%   Receive one frame and parse it as JSON with json_read_dict/3 (and
+%   its Options): objects become dicts, strings strings. Fails if no
+%   frame came within TimeoutMs. The message is consumed even if it is
+%   not JSON, so a caller can catch the error and go on with the next.
+%
+%   @error syntax_error(json(What)) if the frame is not one JSON value
+%   (What as library(http/json) says, or `trailing_text`, or
+%   `invalid_utf8`).
+
+zmq_recv_json(Socket, JSON, TimeoutMs) :-
+    zmq_recv_json(Socket, JSON, TimeoutMs, []).
+
+zmq_recv_json(Socket, JSON, TimeoutMs, Options) :-
+    zmq_recv(Socket, Data, TimeoutMs),
+    (   string(Data)
+    ->  setup_call_cleanup(
+            open_string(Data, In),
+            read_one_json(In, JSON0, Options),
+            close(In)),
+        JSON = JSON0
+    ;   syntax_error(json(invalid_utf8))
+    ).
+
+read_one_json(In, JSON, Options) :-
+    json_read_dict(In, JSON, Options),
+    read_string(In, _, Rest),
+    (   split_string(Rest, "", " \t\r\n", [""])
+    ->  true
+    ;   syntax_error(json(trailing_text))
+    ).
+
+%!  json_compact_string(+JSON, -String) is det.
+%
+%   String is JSON as JSON text without any layout. JSON is a dict
+%   (an object; its tag is not written), a list (an array), a string or
+%   an atom other than `true`, `false` and `null` (a string), a number,
+%   or one of those three atoms. Keys are atoms or integers. The writer
+%   of library(http/json) always puts spaces after `,`; frames sixty
+%   times a second are worth the bytes.
+%
+%   @error type_error(json_term, Term) for a term that is not JSON.
+%   @error domain_error(json_number, Float) for NaN or an infinity,
+%   which JSON cannot say.
+
+json_compact_string(JSON, String) :-
+    with_output_to(string(String), write_json(JSON)).
+
+write_json(Var) :-
+    var(Var),
+    !,
+    type_error(json_term, Var).
+write_json(Dict) :-
+    is_dict(Dict),
+    !,
+    dict_pairs(Dict, _, Pairs),
+    put_char('{'),
+    write_members(Pairs),
+    put_char('}').
+write_json(List) :-
+    is_list(List),
+    !,
+    put_char('['),
+    write_elements(List),
+    put_char(']').
+write_json(String) :-
+    string(String),
+    !,
+    write_json_string(String).
+write_json(Atom) :-
+    atom(Atom),
+    !,
+    (   json_constant(Atom)
+    ->  write(Atom)
+    ;   write_json_string(Atom)
+    ).
+write_json(Int) :-
+    integer(Int),
+    !,
+    write(Int).
+write_json(Float) :-
+    float(Float),
+    !,
+    (   float_class(Float, Class),
+        memberchk(Class, [nan, infinite])
+    ->  domain_error(json_number, Float)
+    ;   write(Float)
+    ).
+write_json(Number) :-
+    rational(Number),
+    !,
+    Float is float(Number),
+    write_json(Float).
+write_json(Term) :-
+    type_error(json_term, Term).
+
+json_constant(true).
+json_constant(false).
+json_constant(null).
+
+write_members([]).
+write_members([Key-Value|Pairs]) :-
+    (   integer(Key)
+    ->  format('"~d"', [Key])
+    ;   write_json_string(Key)
+    ),
+    put_char(':'),
+    write_json(Value),
+    (   Pairs == []
+    ->  true
+    ;   put_char(','),
+        write_members(Pairs)
+    ).
+
+write_elements([]).
+write_elements([Value|Values]) :-
+    write_json(Value),
+    (   Values == []
+    ->  true
+    ;   put_char(','),
+        write_elements(Values)
+    ).
+
+%   RFC 8259 section 7: '"', '\' and the control characters are escaped;
+%   everything else goes out as itself, in UTF-8.
+write_json_string(Text) :-
+    put_char('"'),
+    (   text_needs_escape(Text)
+    ->  atom_codes(Text, Codes),
+        maplist(put_json_code, Codes)
+    ;   write(Text)
+    ),
+    put_char('"').
+
+text_needs_escape(Text) :-
+    sub_atom(Text, _, 1, _, Char),
+    char_code(Char, Code),
+    (   Code < 0'\s
+    ;   Char == '"'
+    ;   Char == '\\'
+    ),
+    !.
+
+put_json_code(0'") :- !, write('\\"').
+put_json_code(0'\\) :- !, write('\\\\').
+put_json_code(0'\n) :- !, write('\\n').
+put_json_code(0'\r) :- !, write('\\r').
+put_json_code(0'\t) :- !, write('\\t').
+put_json_code(0'\b) :- !, write('\\b').
+put_json_code(0'\f) :- !, write('\\f').
+put_json_code(Code) :-
+    Code < 0'\s,
+    !,
+    format('\\u~|~`0t~16r~4+', [Code]).
+put_json_code(Code) :-
+    put_code(Code).
+
+:- multifile prolog:error_message//1.
+
+prolog:error_message(zmq_error(Operation, Message, Culprit)) -->
+    [ 'ZeroMQ ~w failed: ~w (~p)'-[Operation, Message, Culprit] ].
