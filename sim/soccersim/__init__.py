@@ -1,0 +1,9 @@
+"""soccersim: cpop's robot-soccer simulator (FIRA MiroSot/SimuroSot field,
+pymunk physics, FIRA referee, JSON over ZeroMQ; docs/protocol.md).
+
+Modules, from the ground up: `field` (geometry and constants), `physics`
+(the world), `referee` (the rules), `match` (world + referee + frames),
+`protocol` (checking messages), `server` (ZeroMQ), `teams` (built-in
+teams and their client), `render` and `replay` (pictures and logs),
+`env` (Gymnasium), `cli` (the command line).
+"""

@@ -1,0 +1,199 @@
+"""The referee, after the FIRA MiroSot rules: place kicks, goals, free balls,
+the clock with two halves, and the end of the match.
+
+The referee looks at the world after each frame and may do three things to
+it: announce events, change the play mode, and place robots and ball for a
+place kick. It never applies forces. It is deterministic: the only chance
+in it is a small jitter of the formation poses drawn from the match's
+seeded random generator, so that two seeds give two different matches.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass, field as dataclass_field
+from typing import Any
+
+from . import field as fira
+from .physics import World
+
+# Formation poses for a place kick, as fractions of the half-length (x,
+# towards the own goal is negative) and half-width (y), for blue; yellow
+# mirrors them. The kicking team's last robot stands just behind the ball;
+# the other team keeps outside the centre circle, as the rules require.
+FORMATIONS: dict[tuple[int, bool], list[tuple[float, float]]] = {
+    (5, True): [(-0.93, 0.0), (-0.6, 0.35), (-0.6, -0.35), (-0.3, 0.45), (-0.1, 0.0)],
+    (5, False): [(-0.93, 0.0), (-0.6, 0.35), (-0.6, -0.35), (-0.3, 0.45), (-0.3, -0.45)],
+    (3, True): [(-0.9, 0.0), (-0.45, 0.4), (-0.15, 0.0)],
+    (3, False): [(-0.9, 0.0), (-0.45, 0.4), (-0.45, -0.4)],
+}
+JITTER_M = 0.002
+JITTER_RAD = 0.02
+# For a free ball, the nearest robot of each team stands this far from the
+# ball on its own goal's side; any other robot this close is sent back to
+# its formation pose.
+FREE_BALL_DISTANCE_M = 0.2
+FREE_BALL_CLEARANCE_M = 0.12
+
+PLAY_MODES = ("kickoff", "play", "free_ball", "half_time", "end")
+
+
+def other_side(side: str) -> str:
+    return "yellow" if side == "blue" else "blue"
+
+
+@dataclass
+class Referee:
+    """Clock, score, play mode and the events of the last frame."""
+
+    world: World
+    match_s: float = fira.DEFAULT_MATCH_S
+    seed: int = 0
+    t_s: float = 0.0
+    half: int = 1
+    play_mode: str = "kickoff"
+    kickoff_team: str | None = "blue"
+    score: dict[str, int] = dataclass_field(default_factory=lambda: {"blue": 0, "yellow": 0})
+    events: list[dict[str, Any]] = dataclass_field(default_factory=list)
+    history: list[dict[str, Any]] = dataclass_field(default_factory=list)
+    over: bool = False
+
+    def __post_init__(self) -> None:
+        if not (self.match_s > 0.0 and math.isfinite(self.match_s)):
+            raise ValueError(f"match duration {self.match_s} s must be positive")
+        self.rng = random.Random(self.seed)
+        self._kick_spot = (0.0, 0.0)
+        self._kick_t_s = 0.0
+        self._stall_anchor = (0.0, 0.0)
+        self._stall_t_s = 0.0
+        self._place_kickoff("blue")
+
+    @property
+    def half_s(self) -> float:
+        return self.match_s / 2.0
+
+    # ------------------------------------------------------------ the rules
+
+    def after_frame(self, t_s: float) -> None:
+        """Judge the world as it is after the frame that ends at `t_s`."""
+        self.t_s = t_s
+        self.events = []
+        if self.over:
+            return
+        if self.play_mode == "half_time":
+            self.half = 2
+            self._start_place_kick("kickoff", "yellow")
+        ball_x, ball_y = self.world.state[self.world.n_robots, 0:2]
+        if self.play_mode in ("kickoff", "free_ball"):
+            moved = math.hypot(ball_x - self._kick_spot[0], ball_y - self._kick_spot[1])
+            if moved > fira.KICK_MOVE_M or t_s - self._kick_t_s >= fira.KICK_MAX_S - 1e-9:
+                self.play_mode = "play"
+                self.kickoff_team = None
+        scorer = self._scorer(ball_x, ball_y)
+        if scorer is not None:
+            self.score[scorer] += 1
+            self._event({"type": "goal", "team": scorer})
+            self._place_kickoff(other_side(scorer))
+        elif math.hypot(ball_x - self._stall_anchor[0],
+                        ball_y - self._stall_anchor[1]) > fira.STALL_RADIUS_M:
+            self._stall_anchor = (ball_x, ball_y)
+            self._stall_t_s = t_s
+        elif t_s - self._stall_t_s >= fira.STALL_TIME_S - 1e-9:
+            self._place_free_ball(ball_x, ball_y)
+        if t_s >= self.match_s - 1e-9:
+            self.play_mode = "end"
+            self.kickoff_team = None
+            self.over = True
+            self._event({"type": "end", "score": dict(self.score)})
+        elif self.half == 1 and t_s >= self.half_s - 1e-9 and self.play_mode != "half_time":
+            self.play_mode = "half_time"
+            self.kickoff_team = None
+            self._event({"type": "half_time"})
+            self._place_formations("yellow")
+
+    def _scorer(self, ball_x: float, ball_y: float) -> str | None:
+        # The goal counts once the ball is wholly over the goal line, inside
+        # the goal mouth; the kick-off that follows moves it away, so each
+        # crossing is counted once.
+        f = self.world.field
+        if abs(ball_y) >= f.goal_width_m / 2.0:
+            return None
+        if ball_x > f.half_length_m + f.ball_radius_m:
+            return "blue"
+        if ball_x < -(f.half_length_m + f.ball_radius_m):
+            return "yellow"
+        return None
+
+    # ------------------------------------------------------------ placing
+
+    def _event(self, event: dict[str, Any]) -> None:
+        event["t"] = round(self.t_s, 6)
+        self.events.append(event)
+        self.history.append(event)
+
+    def _start_place_kick(self, mode: str, team: str | None) -> None:
+        self.play_mode = mode
+        self.kickoff_team = team
+        self._kick_spot = tuple(self.world.state[self.world.n_robots, 0:2])
+        self._kick_t_s = self.t_s
+        self._stall_anchor = self._kick_spot
+        self._stall_t_s = self.t_s
+        if mode == "kickoff":
+            self._event({"type": "kickoff", "team": team})
+        else:
+            self._event({"type": "free_ball"})
+
+    def _place_kickoff(self, team: str) -> None:
+        self._place_formations(team)
+        self._start_place_kick("kickoff", team)
+
+    def _place_formations(self, kicking: str) -> None:
+        world = self.world
+        n = world.field.robots_per_team
+        for side_index, side in enumerate(fira.SIDES):
+            for robot_id, pose in enumerate(self._formation(side, side == kicking)):
+                world.place_robot(side_index * n + robot_id, *pose)
+        world.place_ball(0.0, 0.0)
+        world.sync()
+
+    def _formation(self, side: str, kicking: bool) -> list[tuple[float, float, float]]:
+        f = self.world.field
+        sign = -1.0 if side == "blue" else 1.0
+        facing = 0.0 if side == "blue" else math.pi
+        poses = []
+        for fx, fy in FORMATIONS[(f.robots_per_team, kicking)]:
+            poses.append((-sign * fx * f.half_length_m + self.rng.uniform(-JITTER_M, JITTER_M),
+                          fy * f.half_width_m + self.rng.uniform(-JITTER_M, JITTER_M),
+                          facing + self.rng.uniform(-JITTER_RAD, JITTER_RAD)))
+        return poses
+
+    def _place_free_ball(self, ball_x: float, ball_y: float) -> None:
+        # The free-ball spot of the quarter the ball stalled in.
+        world = self.world
+        f = world.field
+        spot_x = math.copysign(f.half_length_m / 2.0, ball_x)
+        spot_y = math.copysign(f.half_width_m / 2.0, ball_y)
+        world.place_ball(spot_x, spot_y)
+        n = f.robots_per_team
+        xy = world.state[:world.n_robots, 0:2].copy()
+        placed = {}
+        for side_index, side in enumerate(fira.SIDES):
+            first = side_index * n
+            nearest = min(range(first, first + n),
+                          key=lambda i: math.hypot(xy[i, 0] - spot_x, xy[i, 1] - spot_y))
+            back = -FREE_BALL_DISTANCE_M if side == "blue" else FREE_BALL_DISTANCE_M
+            placed[nearest] = (spot_x + back, spot_y, 0.0 if side == "blue" else math.pi)
+        for i, pose in placed.items():
+            world.place_robot(i, *pose)
+        keep_clear = [(spot_x, spot_y)] + [pose[:2] for pose in placed.values()]
+        for side_index, side in enumerate(fira.SIDES):
+            formation = self._formation(side, False)
+            for robot_id in range(n):
+                i = side_index * n + robot_id
+                if i not in placed and any(
+                        math.hypot(xy[i, 0] - px, xy[i, 1] - py) < FREE_BALL_CLEARANCE_M
+                        for px, py in keep_clear):
+                    world.place_robot(i, *formation[robot_id])
+        world.sync()
+        self._start_place_kick("free_ball", None)

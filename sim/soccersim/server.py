@@ -1,0 +1,408 @@
+"""The simulator's ZeroMQ server: teams on a ROUTER, observers on a PUB.
+
+It owns one `Match` and runs it in lockstep (wait for every team's answer
+to frame N, up to a per-frame time-out, then step) or in real time (step at
+60 Hz of wall clock with each team's newest command). It checks every
+message against the protocol; a bad one gets an `error` reply and a log
+line with a count, and the match goes on. Frames also go to sinks (a log
+file, a GIF recorder, a window), which know nothing of sockets.
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import logging
+import subprocess
+import sys
+import time
+from dataclasses import asdict, dataclass, field as dataclass_field
+from pathlib import Path
+from typing import Any, Protocol
+
+import zmq
+
+from . import field as fira
+from .match import Match
+from .protocol import MAX_MESSAGE_BYTES, ProtocolError, decode, encode, parse_command, parse_hello
+from .teams import POLICIES
+
+log = logging.getLogger(__name__)
+
+TEAM_CHOICES = ("external", "none", *POLICIES)
+MODES = ("lockstep", "realtime")
+
+
+@dataclass
+class ServerConfig:
+    """Everything `serve` can be told; the defaults are the protocol's."""
+
+    host: str = "127.0.0.1"
+    port: int = 5555                  # teams; 0 picks a free port
+    observer_port: int | None = None  # default: port + 1 (or free, if port is 0)
+    mode: str = "lockstep"
+    league: str = "middle"
+    seed: int = 0
+    duration_s: float = fira.DEFAULT_MATCH_S
+    frame_timeout_s: float = 0.25
+    start_timeout_s: float = 10.0
+    blue: str = "external"
+    yellow: str = "external"
+    max_wheel_speed_mps: float | None = None
+
+    def check(self) -> None:
+        """Raise ValueError naming the first bad option."""
+        if self.mode not in MODES:
+            raise ValueError(f"--mode {self.mode!r}: expected one of {', '.join(MODES)}")
+        for side in fira.SIDES:
+            choice = getattr(self, side)
+            if choice not in TEAM_CHOICES:
+                raise ValueError(f"--{side} {choice!r}: expected one of {', '.join(TEAM_CHOICES)}")
+        for name in ("duration_s", "frame_timeout_s"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be positive, not {getattr(self, name)}")
+        if self.start_timeout_s < 0:
+            raise ValueError("start_timeout_s must not be negative")
+        if not 0 <= self.port < 65536:
+            raise ValueError(f"--port {self.port} is not a port")
+        fira.field_for(self.league, self.max_wheel_speed_mps)
+
+
+class FrameSink(Protocol):
+    """Something that sees every frame: a log, a recorder, a window."""
+
+    def frame(self, match: Match, text: str) -> None: ...
+
+    def close(self) -> None: ...
+
+
+@dataclass
+class TeamStats:
+    """Per-team message statistics, written to the result file."""
+
+    name: str = ""
+    joins: int = 0
+    frames_sent: int = 0
+    commands: int = 0
+    late_commands: int = 0
+    stale_commands: int = 0
+    timeouts: int = 0
+    errors: dict[str, int] = dataclass_field(default_factory=dict)
+
+
+@dataclass
+class Team:
+    side: str
+    identity: bytes
+    name: str
+    lagging: bool = False
+    newest_seq: int = -1
+    wants_field: bool = True
+
+
+class Server:
+    """One match served over ZeroMQ. `bind`, then `run`; `close` always."""
+
+    def __init__(self, config: ServerConfig, sinks: list[FrameSink] | None = None,
+                 context: zmq.Context | None = None) -> None:
+        config.check()
+        self.config = config
+        self.field = fira.field_for(config.league, config.max_wheel_speed_mps)
+        self.match = Match(self.field, match_s=config.duration_s, seed=config.seed)
+        self.sinks = list(sinks or [])
+        self.context = context or zmq.Context.instance()
+        self.router: zmq.Socket | None = None
+        self.pub: zmq.Socket | None = None
+        self.team_endpoint = ""
+        self.observer_endpoint = ""
+        self.teams: dict[str, Team] = {}
+        self.stats = {side: TeamStats() for side in fira.SIDES}
+        self.unregistered_errors: collections.Counter[str] = collections.Counter()
+        self.rejected = 0
+        self.builtin: list[subprocess.Popen] = []
+        self.wall_s = 0.0
+
+    # ------------------------------------------------------------ sockets
+
+    def bind(self) -> tuple[str, str]:
+        """Bind both sockets; return (team endpoint, observer endpoint)."""
+        host = self.config.host
+        self.router = self.context.socket(zmq.ROUTER)
+        self.router.setsockopt(zmq.LINGER, 500)
+        self.router.setsockopt(zmq.ROUTER_MANDATORY, 0)
+        # Anything much over the limit is dropped by libzmq itself; what is
+        # just over it reaches decode(), which answers too_large.
+        self.router.setsockopt(zmq.MAXMSGSIZE, 4 * MAX_MESSAGE_BYTES)
+        self.pub = self.context.socket(zmq.PUB)
+        self.pub.setsockopt(zmq.LINGER, 500)
+        self.team_endpoint = self._bind(self.router, host, self.config.port)
+        observer_port = self.config.observer_port
+        if observer_port is None:
+            observer_port = self.config.port + 1 if self.config.port else 0
+        self.observer_endpoint = self._bind(self.pub, host, observer_port)
+        return self.team_endpoint, self.observer_endpoint
+
+    @staticmethod
+    def _bind(socket: zmq.Socket, host: str, port: int) -> str:
+        socket.bind(f"tcp://{host}:{port}" if port else f"tcp://{host}:*")
+        return socket.getsockopt_string(zmq.LAST_ENDPOINT)
+
+    def start_builtin_teams(self) -> None:
+        """Start the built-in teams the config names, as ZeroMQ clients."""
+        for side in fira.SIDES:
+            policy = getattr(self.config, side)
+            if policy in POLICIES:
+                self.builtin.append(subprocess.Popen(
+                    [sys.executable, "-m", "soccersim", "team", "--connect", self.team_endpoint,
+                     "--side", side, "--policy", policy],
+                    env=_child_env()))
+
+    def close(self) -> None:
+        """Stop built-in teams, close sinks and sockets. Safe to call twice."""
+        for process in self.builtin:
+            try:
+                process.wait(timeout=2.0)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+        self.builtin = []
+        for sink in self.sinks:
+            sink.close()
+        self.sinks = []
+        for socket in (self.router, self.pub):
+            if socket is not None:
+                socket.close()
+        self.router = self.pub = None
+
+    # ------------------------------------------------------------ messages
+
+    def _send(self, identity: bytes, message: dict[str, Any] | bytes) -> None:
+        payload = message if isinstance(message, bytes) else encode(message)
+        self.router.send_multipart([identity, payload])
+
+    def _reject(self, identity: bytes, error: ProtocolError) -> None:
+        self.rejected += 1
+        team = self._team_of(identity)
+        if team is not None:
+            errors = self.stats[team.side].errors
+            errors[error.code] = errors.get(error.code, 0) + 1
+            who = f"{team.side} ({team.name})"
+        else:
+            self.unregistered_errors[error.code] += 1
+            who = "an unregistered client"
+        log.warning("rejected a message from %s: %s: %s [%d rejected so far]",
+                    who, error.code, error.reason, self.rejected)
+        self._send(identity, error.to_json())
+
+    def _team_of(self, identity: bytes) -> Team | None:
+        for team in self.teams.values():
+            if team.identity == identity:
+                return team
+        return None
+
+    def _drain(self, timeout_s: float) -> None:
+        """Handle every message that arrives within timeout_s (at least those
+        already queued)."""
+        deadline = time.monotonic() + timeout_s
+        router = self.router
+        while True:
+            remaining_s = deadline - time.monotonic()
+            if remaining_s > 0:
+                if not router.poll(max(1, int(remaining_s * 1000 + 0.999))):
+                    return
+            try:
+                parts = router.recv_multipart(zmq.NOBLOCK)
+            except zmq.Again:
+                return
+            self._handle(parts)
+
+    def _handle(self, parts: list[bytes]) -> None:
+        identity = parts[0]
+        if len(parts) != 2:
+            self._reject(identity, ProtocolError("bad_schema", f"a message must be one frame, "
+                                                               f"not {len(parts) - 1}"))
+            return
+        try:
+            message = decode(parts[1])
+            kind = message["type"]
+            if kind == "hello":
+                self._hello(identity, message)
+            elif kind == "command":
+                self._command(identity, message)
+            elif kind == "field":
+                self._send(identity, {"type": "field", **self.field.to_json()})
+            else:
+                self._bye(identity)
+        except ProtocolError as error:
+            self._reject(identity, error)
+
+    def _hello(self, identity: bytes, message: dict[str, Any]) -> None:
+        hello = parse_hello(message)
+        held = self._team_of(identity)
+        if held is not None and held.side != hello.side:
+            raise ProtocolError("bad_schema", f"this connection already plays {held.side}; "
+                                              f"send bye first")
+        holder = self.teams.get(hello.side)
+        if holder is not None and holder.identity != identity:
+            raise ProtocolError("side_taken", f"{hello.side} is already played by "
+                                              f"{holder.name!r}")
+        team = Team(hello.side, identity, hello.name)
+        self.teams[hello.side] = team
+        stats = self.stats[hello.side]
+        stats.name = hello.name
+        stats.joins += 1
+        log.info("%s joined as %s at t=%.3f s", hello.name, hello.side, self.match.t_s)
+        self._send(identity, {"type": "welcome", "side": hello.side, "mode": self.config.mode,
+                              "field": self.field.to_json()})
+        if self.match.seq > 0 or self.config.mode == "realtime":
+            self._send_frame(team, self.match.frame_json(with_field=True).encode())
+
+    def _command(self, identity: bytes, message: dict[str, Any]) -> None:
+        team = self._team_of(identity)
+        if team is None:
+            raise ProtocolError("not_registered", "send hello before commands")
+        command = parse_command(message, team.side, self.field.robots_per_team)
+        stats = self.stats[team.side]
+        if command.seq > self.match.seq:
+            raise ProtocolError("bad_schema", f"command.seq {command.seq} answers a frame not "
+                                              f"sent yet (newest is {self.match.seq})", command.seq)
+        if command.seq < team.newest_seq:
+            stats.stale_commands += 1
+            return
+        stats.commands += 1
+        if command.seq < self.match.seq:
+            stats.late_commands += 1
+        team.newest_seq = command.seq
+        team.lagging = False
+        self.match.set_wheels(team.side, command.wheels)
+
+    def _bye(self, identity: bytes) -> None:
+        team = self._team_of(identity)
+        if team is None:
+            raise ProtocolError("not_registered", "bye from a client that holds no side")
+        del self.teams[team.side]
+        self.match.stop_side(team.side)
+        log.info("%s (%s) left at t=%.3f s", team.side, team.name, self.match.t_s)
+
+    def _send_frame(self, team: Team, payload: bytes) -> None:
+        self._send(team.identity, payload)
+        self.stats[team.side].frames_sent += 1
+        team.wants_field = False
+
+    def _broadcast(self) -> None:
+        text = self.match.frame_json()
+        payload = text.encode()
+        with_field = None
+        for team in self.teams.values():
+            if team.wants_field:
+                with_field = with_field or self.match.frame_json(with_field=True).encode()
+                self._send_frame(team, with_field)
+            else:
+                self._send_frame(team, payload)
+        self.pub.send(payload)
+        for sink in self.sinks:
+            sink.frame(self.match, text)
+
+    # ------------------------------------------------------------ running
+
+    def wait_for_teams(self) -> None:
+        """Before kick-off, give every expected team start_timeout_s to join."""
+        expected = {side for side in fira.SIDES if getattr(self.config, side) != "none"}
+        deadline = time.monotonic() + self.config.start_timeout_s
+        while not expected <= self.teams.keys():
+            remaining_s = deadline - time.monotonic()
+            if remaining_s <= 0:
+                log.warning("starting without %s: not joined within %.1f s",
+                            ", ".join(sorted(expected - self.teams.keys())),
+                            self.config.start_timeout_s)
+                return
+            self._drain(min(remaining_s, 0.05))
+
+    def run(self) -> dict[str, Any]:
+        """Play the match to its end; return the result."""
+        self.wait_for_teams()
+        start = time.monotonic()
+        if self.config.mode == "lockstep":
+            self._run_lockstep()
+        else:
+            self._run_realtime()
+        self.wall_s = time.monotonic() - start
+        return self.result()
+
+    def _run_lockstep(self) -> None:
+        match = self.match
+        self._broadcast()
+        while not match.over:
+            self._await_answers()
+            match.step()
+            self._broadcast()
+
+    def _await_answers(self) -> None:
+        # Frame N is out; wait until each team that is not lagging has
+        # answered N, each within the same per-frame time-out.
+        seq = self.match.seq
+        deadline = time.monotonic() + self.config.frame_timeout_s
+        self._drain(0.0)
+        while True:
+            waiting = [team for team in self.teams.values()
+                       if not team.lagging and team.newest_seq < seq]
+            if not waiting:
+                return
+            remaining_s = deadline - time.monotonic()
+            if remaining_s <= 0:
+                for team in waiting:
+                    team.lagging = True
+                    self.stats[team.side].timeouts += 1
+                    log.info("%s missed frame %d: not waited for until it answers",
+                             team.side, seq)
+                return
+            if self.router.poll(max(1, int(remaining_s * 1000 + 0.999))):
+                self._drain(0.0)
+
+    def _run_realtime(self) -> None:
+        match = self.match
+        dt_s = match.dt_s
+        next_s = time.monotonic()
+        self._broadcast()
+        while not match.over:
+            next_s += dt_s
+            self._drain(max(0.0, next_s - time.monotonic()))
+            if time.monotonic() - next_s > 1.0:
+                next_s = time.monotonic()     # far behind: do not try to catch up
+            match.step()
+            self._broadcast()
+
+    def result(self) -> dict[str, Any]:
+        """Final score, events with times, and per-team message statistics."""
+        ref = self.match.referee
+        frames = self.match.seq + 1
+        return {
+            "score": dict(ref.score),
+            "events": list(ref.history),
+            "frames": frames,
+            "sim_time_s": round(self.match.t_s, 6),
+            "wall_time_s": round(self.wall_s, 6),
+            "frames_per_s": round(frames / self.wall_s, 1) if self.wall_s > 0 else None,
+            "mode": self.config.mode,
+            "league": self.config.league,
+            "seed": self.config.seed,
+            "teams": {side: asdict(stats) for side, stats in self.stats.items()},
+            "unregistered_errors": dict(self.unregistered_errors),
+            "nan_recoveries": self.match.world.nan_recoveries,
+        }
+
+
+def _child_env() -> dict[str, str]:
+    import os
+    env = dict(os.environ)
+    package_dir = str(Path(__file__).resolve().parent.parent)
+    env["PYTHONPATH"] = package_dir + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    return env
+
+
+def write_result(path: str | Path, result: dict[str, Any]) -> None:
+    """Write a result as JSON (atomically: a runner may be waiting for it)."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(result, indent=2) + "\n")
+    tmp.replace(path)
