@@ -20,7 +20,9 @@ from .field import Field
 from .physics import World
 from .referee import Referee
 
-_NUMBER = "%.6f"
+# 10 um, 10 um/s, 10 urad: finer than any camera of a real field, and the
+# frame stays short enough to parse quickly.
+_NUMBER = "%.5f"
 
 
 def _frame_template(field: Field) -> tuple[str, str]:

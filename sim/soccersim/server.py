@@ -121,6 +121,11 @@ class Server:
         self.rejected = 0
         self.builtin: list[subprocess.Popen] = []
         self.wall_s = 0.0
+        self._stopping = False
+
+    def stop(self) -> None:
+        """Ask a running match (in another thread) to end after this frame."""
+        self._stopping = True
 
     # ------------------------------------------------------------ sockets
 
@@ -135,6 +140,8 @@ class Server:
         self.router.setsockopt(zmq.MAXMSGSIZE, 4 * MAX_MESSAGE_BYTES)
         self.pub = self.context.socket(zmq.PUB)
         self.pub.setsockopt(zmq.LINGER, 500)
+        self._poller = zmq.Poller()
+        self._poller.register(self.router, zmq.POLLIN)
         self.team_endpoint = self._bind(self.router, host, self.config.port)
         observer_port = self.config.observer_port
         if observer_port is None:
@@ -200,21 +207,18 @@ class Server:
                 return team
         return None
 
-    def _drain(self, timeout_s: float) -> None:
-        """Handle every message that arrives within timeout_s (at least those
-        already queued)."""
-        deadline = time.monotonic() + timeout_s
+    def _drain(self, timeout_s: float = 0.0) -> None:
+        """Handle every message already queued, and those that arrive within
+        timeout_s. (Checking EVENTS, not catching zmq.Again: an exception
+        per empty read costs more than the physics of a frame.)"""
         router = self.router
+        deadline = time.monotonic() + timeout_s
         while True:
+            while router.getsockopt(zmq.EVENTS) & zmq.POLLIN:
+                self._handle(router.recv_multipart())
             remaining_s = deadline - time.monotonic()
-            if remaining_s > 0:
-                if not router.poll(max(1, int(remaining_s * 1000 + 0.999))):
-                    return
-            try:
-                parts = router.recv_multipart(zmq.NOBLOCK)
-            except zmq.Again:
+            if remaining_s <= 0 or not self._poller.poll(max(1, int(remaining_s * 1000 + 0.999))):
                 return
-            self._handle(parts)
 
     def _handle(self, parts: list[bytes]) -> None:
         identity = parts[0]
@@ -309,7 +313,7 @@ class Server:
         """Before kick-off, give every expected team start_timeout_s to join."""
         expected = {side for side in fira.SIDES if getattr(self.config, side) != "none"}
         deadline = time.monotonic() + self.config.start_timeout_s
-        while not expected <= self.teams.keys():
+        while not expected <= self.teams.keys() and not self._stopping:
             remaining_s = deadline - time.monotonic()
             if remaining_s <= 0:
                 log.warning("starting without %s: not joined within %.1f s",
@@ -332,7 +336,7 @@ class Server:
     def _run_lockstep(self) -> None:
         match = self.match
         self._broadcast()
-        while not match.over:
+        while not match.over and not self._stopping:
             self._await_answers()
             match.step()
             self._broadcast()
@@ -342,13 +346,15 @@ class Server:
         # answered N, each within the same per-frame time-out.
         seq = self.match.seq
         deadline = time.monotonic() + self.config.frame_timeout_s
-        self._drain(0.0)
+        self._drain()
         while True:
             waiting = [team for team in self.teams.values()
                        if not team.lagging and team.newest_seq < seq]
             if not waiting:
                 return
             remaining_s = deadline - time.monotonic()
+            if self._stopping:
+                return
             if remaining_s <= 0:
                 for team in waiting:
                     team.lagging = True
@@ -356,15 +362,15 @@ class Server:
                     log.info("%s missed frame %d: not waited for until it answers",
                              team.side, seq)
                 return
-            if self.router.poll(max(1, int(remaining_s * 1000 + 0.999))):
-                self._drain(0.0)
+            if self._poller.poll(max(1, int(remaining_s * 1000 + 0.999))):
+                self._drain()
 
     def _run_realtime(self) -> None:
         match = self.match
         dt_s = match.dt_s
         next_s = time.monotonic()
         self._broadcast()
-        while not match.over:
+        while not match.over and not self._stopping:
             next_s += dt_s
             self._drain(max(0.0, next_s - time.monotonic()))
             if time.monotonic() - next_s > 1.0:
