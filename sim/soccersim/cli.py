@@ -137,26 +137,31 @@ def _serve(args: argparse.Namespace) -> int:
         from .replay import FrameLog
         sinks.append(FrameLog(args.log))
     if args.record or args.view:
-        os.environ.setdefault("SDL_VIDEODRIVER", "dummy" if not args.view else "")
+        if not args.view:
+            os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
         from .render import Recorder, Viewer
         if args.record:
             sinks.append(Recorder(args.record, fps=args.record_fps))
         if args.view:
             sinks.append(Viewer())
     server = Server(config, sinks)
-    # A runner stops us with SIGTERM: finish like Ctrl-C, writing the result.
-    signal.signal(signal.SIGTERM, lambda *_: (_ for _ in ()).throw(KeyboardInterrupt()))
-    interrupted = False
+    # A runner stops us with SIGTERM, a person with Ctrl-C: either ends the
+    # match after the current frame, and the result is still written.
+    stopped = []
+
+    def stop(signum: int, _frame: object) -> None:
+        stopped.append(signum)
+        server.stop()
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGINT, stop)
     try:
         team_endpoint, observer_endpoint = server.bind()
         print(f"READY {team_endpoint} {observer_endpoint}", flush=True)
-        server.start_builtin_teams()
-        try:
-            result = server.run()
-        except KeyboardInterrupt:
-            interrupted = True
-            result = server.result()
-        result["interrupted"] = interrupted
+        if not stopped:
+            server.start_builtin_teams()
+        result = server.run()
+        result["interrupted"] = bool(stopped)
         if args.result:
             write_result(args.result, result)
         logging.getLogger("soccersim").info(
@@ -165,7 +170,7 @@ def _serve(args: argparse.Namespace) -> int:
             result["wall_time_s"])
     finally:
         server.close()
-    return 130 if interrupted else 0
+    return 130 if stopped else 0
 
 
 def _replay(args: argparse.Namespace) -> int:
@@ -180,5 +185,8 @@ def _team(args: argparse.Namespace) -> int:
     from .teams import POLICIES, TeamClient
     client = TeamClient(args.connect, args.side, POLICIES[args.policy],
                         args.name or args.policy)
-    client.run()
+    try:
+        client.run()
+    except KeyboardInterrupt:
+        return 130
     return 0

@@ -167,6 +167,8 @@ class Server:
     def close(self) -> None:
         """Stop built-in teams, close sinks and sockets. Safe to call twice."""
         for process in self.builtin:
+            if not self.match.over:
+                process.terminate()     # no end frame will tell it to go
             try:
                 process.wait(timeout=2.0)
             except subprocess.TimeoutExpired:

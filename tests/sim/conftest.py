@@ -25,7 +25,7 @@ class ServedMatch:
 
     def __init__(self, **options: Any) -> None:
         options.setdefault("port", 0)
-        options.setdefault("start_timeout_s", 0.0)
+        options.setdefault("start_timeout_s", 10.0)
         self.server = Server(ServerConfig(**options))
         self.team_endpoint, self.observer_endpoint = self.server.bind()
         self.result: dict[str, Any] | None = None
