@@ -26,6 +26,9 @@ class ServedMatch:
     def __init__(self, **options: Any) -> None:
         options.setdefault("port", 0)
         options.setdefault("start_timeout_s", 10.0)
+        # Generous: the machine may be busy, and a test team that misses a
+        # frame is not waited for, which most tests do not want.
+        options.setdefault("frame_timeout_s", 5.0)
         self.server = Server(ServerConfig(**options))
         self.team_endpoint, self.observer_endpoint = self.server.bind()
         self.result: dict[str, Any] | None = None

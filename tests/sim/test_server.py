@@ -147,7 +147,8 @@ BAD_INPUTS = [
 @pytest.mark.parametrize("raw,code", BAD_INPUTS, ids=[c + str(i) for i, (_, c) in
                                                      enumerate(BAD_INPUTS)])
 def test_bad_input_is_rejected_while_the_match_goes_on(serve, client, raw, code):
-    served = serve(duration_s=30.0)
+    # blue (the bad client) answers no frame: not waited for after 50 ms
+    served = serve(duration_s=30.0, frame_timeout_s=0.05)
     good = client(served.team_endpoint)
     good.hello("yellow", "good")
     bad = client(served.team_endpoint)
@@ -171,7 +172,7 @@ def test_bad_input_is_rejected_while_the_match_goes_on(serve, client, raw, code)
 
 
 def test_every_bad_input_in_one_match_one_by_one(serve, client):
-    served = serve(duration_s=60.0)
+    served = serve(duration_s=60.0, frame_timeout_s=0.05)
     good = client(served.team_endpoint)
     good.hello("yellow", "good")
     bad = client(served.team_endpoint)
@@ -207,6 +208,29 @@ def test_a_side_already_held_is_refused(serve, client):
     assert served.server.unregistered_errors == {"side_taken": 1, "not_registered": 1}
 
 
+def play_both(yellow, blue, blue_seq, count, wheels):
+    """Blue has answered frame blue_seq; let yellow catch up to it, then play
+    `count` frames in lockstep with both. Return yellow's last frame."""
+    frame = {"seq": -1}
+    while frame["seq"] < blue_seq:
+        frame = yellow.recv_type("frame")
+        yellow.command(frame["seq"], idle(frame, "yellow", MIDDLE))
+    if frame["seq"] == blue_seq + 1:
+        # blue joined while the server waited for yellow's answer to the
+        # frame before: the one yellow has now is blue's next
+        mine = blue.recv_type("frame")
+        assert mine["seq"] == frame["seq"]
+        blue.command(mine["seq"], wheels)
+    assert frame["seq"] in (blue_seq, blue_seq + 1)
+    for _ in range(count):
+        frame = yellow.recv_type("frame")
+        yellow.command(frame["seq"], idle(frame, "yellow", MIDDLE))
+        mine = blue.recv_type("frame")
+        assert mine["seq"] == frame["seq"]         # lockstep waits for blue too
+        blue.command(mine["seq"], wheels)
+    return frame
+
+
 def test_a_team_joins_late_leaves_and_rejoins(serve, client):
     served = serve(duration_s=30.0, blue="none")
     yellow = client(served.team_endpoint)
@@ -218,13 +242,7 @@ def test_a_team_joins_late_leaves_and_rejoins(serve, client):
     frame = blue.recv_type("frame")           # the current frame, with the field
     assert "field" in frame and frame["seq"] >= 29
     blue.command(frame["seq"], [(0, 0.8, 0.8)])
-    # lockstep now waits for blue too: answer every frame for a second
-    for _ in range(60):
-        frame = yellow.recv_type("frame")
-        yellow.command(frame["seq"], idle(frame, "yellow", MIDDLE))
-        mine = blue.recv_type("frame")
-        assert mine["seq"] == frame["seq"]
-        blue.command(mine["seq"], [(0, 0.8, 0.8)])
+    frame = play_both(yellow, blue, frame["seq"], 60, [(0, 0.8, 0.8)])
     assert moving_robot0([frame])[0] == pytest.approx(0.8, rel=0.05)
     blue.send({"type": "bye"})
     frames = play_frames(yellow, 60)          # the side is free, robots stop
@@ -234,14 +252,8 @@ def test_a_team_joins_late_leaves_and_rejoins(serve, client):
     frame = blue.recv_type("frame")
     assert "field" in frame
     blue.command(frame["seq"], [(0, -0.5, -0.5)])
-    frames = []
-    for _ in range(60):
-        f = yellow.recv_type("frame")
-        yellow.command(f["seq"], idle(f, "yellow", MIDDLE))
-        mine = blue.recv_type("frame")
-        blue.command(mine["seq"], [(0, -0.5, -0.5)])
-        frames.append(f)
-    assert frames[-1]["robots"][0]["vx"] == pytest.approx(-0.5, rel=0.05)
+    frame = play_both(yellow, blue, frame["seq"], 60, [(0, -0.5, -0.5)])
+    assert frame["robots"][0]["vx"] == pytest.approx(-0.5, rel=0.05)
     stats = served.server.stats["blue"]
     assert stats.joins == 2 and stats.name == "back"
     assert stats.timeouts == 0
