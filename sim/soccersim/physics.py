@@ -28,8 +28,11 @@ from .field import Field
 
 log = logging.getLogger(__name__)
 
-# Four substeps of 1/240 s: a ball at 5 m/s moves 2 cm per substep, less
-# than its radius and far less than a wall block, so nothing tunnels.
+# Four substeps of 1/240 s. The ball is capped at 5 m/s (a robot at full
+# speed gives it about 2): it then moves 2.1 cm per substep, its radius, so
+# it never sinks more than a few millimetres into a wall or a robot and
+# never tunnels; robots close at 2.4 m/s at most, 1 cm per substep. (Two
+# or three substeps let a ball at the cap sink 4-7 mm into a wall.)
 SUBSTEPS = 4
 MAX_BALL_SPEED_MPS = 5.0
 

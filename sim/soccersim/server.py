@@ -24,12 +24,13 @@ import zmq
 
 from . import field as fira
 from .match import Match
-from .protocol import MAX_MESSAGE_BYTES, ProtocolError, decode, encode, parse_command, parse_hello
+from .protocol import ProtocolError, decode, encode, parse_command, parse_hello
 from .teams import POLICIES
 
 log = logging.getLogger(__name__)
 
 TEAM_CHOICES = ("external", "none", *POLICIES)
+DISCONNECT_BYTES = 16 * 1024 * 1024
 MODES = ("lockstep", "realtime")
 
 
@@ -135,9 +136,9 @@ class Server:
         self.router = self.context.socket(zmq.ROUTER)
         self.router.setsockopt(zmq.LINGER, 500)
         self.router.setsockopt(zmq.ROUTER_MANDATORY, 0)
-        # Anything much over the limit is dropped by libzmq itself; what is
-        # just over it reaches decode(), which answers too_large.
-        self.router.setsockopt(zmq.MAXMSGSIZE, 4 * MAX_MESSAGE_BYTES)
+        # Up to 16 MiB reaches decode(), which answers too_large; libzmq
+        # disconnects a peer that sends more, so no one can exhaust memory.
+        self.router.setsockopt(zmq.MAXMSGSIZE, DISCONNECT_BYTES)
         self.pub = self.context.socket(zmq.PUB)
         self.pub.setsockopt(zmq.LINGER, 500)
         self._poller = zmq.Poller()

@@ -96,12 +96,14 @@ class TeamClient:
         socket.setsockopt(zmq.LINGER, 200)
         socket.setsockopt(zmq.MAXMSGSIZE, 4 * MAX_MESSAGE_BYTES)
         socket.connect(self.endpoint)
+        poller = zmq.Poller()
+        poller.register(socket, zmq.POLLIN)
         try:
             socket.send(json.dumps({"type": "hello", "side": self.side, "name": self.name,
                                     "protocol": PROTOCOL_VERSION}).encode())
             timeout_s = welcome_timeout_s
             while True:
-                if not socket.poll(int(timeout_s * 1000)):
+                if not poller.poll(int(timeout_s * 1000)):
                     log.warning("%s %s: the simulator is silent, leaving", self.side, self.name)
                     break
                 message = json.loads(socket.recv())

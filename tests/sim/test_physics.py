@@ -10,7 +10,7 @@ import pytest
 
 from soccersim import field as fira
 from soccersim.field import MIDDLE, SMALL, field_for
-from soccersim.physics import World
+from soccersim.physics import MAX_BALL_SPEED_MPS as MAX_BALL_SPEED, World
 
 TRACK = MIDDLE.wheel_track_m
 
@@ -177,4 +177,23 @@ def test_robots_at_full_speed_against_the_walls_stay_inside(field):
             assert abs(state[i, 1]) <= field.half_width_m - robot_margin_m, (step, i)
         bx, by = state[n, 0:2]
         assert inside_field(field, bx, by, ball_margin_m), (step, state[n])
+    assert world.nan_recoveries == 0
+
+
+def test_a_ball_at_top_speed_never_leaves_the_field():
+    # Fired at the cap from a ring of points in every direction: at walls,
+    # corners, goal posts and the robots standing in its way.
+    world = World(MIDDLE)
+    for i in range(world.n_robots):
+        world.place_robot(i, -0.8 + 0.18 * i, 0.35 * (-1) ** i, 0.3 * i)
+    margin_m = MIDDLE.ball_radius_m - 0.004
+    for k in range(24):
+        angle = 2 * math.pi * k / 24
+        world.place_ball(0.3 * math.cos(3 * angle), 0.25 * math.sin(5 * angle))
+        world.ball.velocity = (MAX_BALL_SPEED * math.cos(angle), MAX_BALL_SPEED * math.sin(angle))
+        world.sync()
+        for step in range(90):
+            world.step()
+            bx, by = world.state[world.n_robots, 0:2]
+            assert inside_field(MIDDLE, bx, by, margin_m), (k, step, bx, by)
     assert world.nan_recoveries == 0

@@ -139,6 +139,7 @@ BAD_INPUTS = [
      b'{"id": 1, "left": NaN, "right": 1}]}', "bad_speed"),
     (b'{"type": "command", "seq": 1, "wheels": [], "pad": "' + b"x" * MAX_MESSAGE_BYTES + b'"}',
      "too_large"),
+    (b'{"type": "bye", "pad": "' + b"y" * (1024 * 1024) + b'"}', "too_large"),
     (b'{"type": "hello", "side": "green", "name": "x", "protocol": 1}', "bad_schema"),
     (b'{"type": "hello", "side": "blue", "name": "x", "protocol": 2}', "bad_schema"),
 ]

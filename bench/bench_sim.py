@@ -1,0 +1,167 @@
+"""Simulator benchmarks: physics steps per second for 5 v 5 with no clients,
+and lockstep frames per second with two built-in `chase` teams talking to
+`serve` through ZeroMQ. Each figure comes with a baseline measured in the
+same run on the same (shared, noisy) machine, and their ratio:
+
+- physics: a bare pymunk space with the same bodies, shapes and joints,
+  stepped with no control and no referee (the floor pymunk itself sets);
+- lockstep: a ZeroMQ ROUTER echoing the same size of message to two DEALER
+  processes (the floor of one lockstep round trip with no work in it).
+
+Targets (issue 4): >= 20,000 physics steps/s, >= 3,000 lockstep frames/s.
+Results are recorded in bench/README.md.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import zmq
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "sim"))
+
+from soccersim.field import MIDDLE  # noqa: E402
+from soccersim.match import Match  # noqa: E402
+from soccersim.physics import World  # noqa: E402
+
+FRAMES = 6000
+LOCKSTEP_S = 60.0
+
+
+def best_of(runs: int, measure) -> float:
+    """The best of a few runs: the machine is shared, the best is the least
+    disturbed."""
+    return max(measure() for _ in range(runs))
+
+
+def placed_world() -> World:
+    """The world of a match at its kick-off, every robot driving."""
+    world = Match(MIDDLE, match_s=3600.0, seed=1).world
+    for i in range(world.n_robots):
+        world.set_wheels(i, 1.2 - 0.1 * i, 1.2 - 0.05 * i)
+    return world
+
+
+def bare_pymunk_steps_per_s() -> float:
+    world = placed_world()
+    world.step()                 # the control bodies get their velocities once
+    space = world.space
+    step = space.step
+    dt = world.substep_dt_s
+    n = FRAMES * world.substeps
+    start = time.perf_counter()
+    for _ in range(n):
+        step(dt)
+    return n / (time.perf_counter() - start)
+
+
+def world_frames_per_s() -> float:
+    world = placed_world()
+    start = time.perf_counter()
+    for _ in range(FRAMES):
+        world.step()
+    return FRAMES / (time.perf_counter() - start)
+
+
+def match_frames_per_s(with_json: bool) -> float:
+    match = Match(MIDDLE, match_s=FRAMES * MIDDLE.dt_s * 2, seed=1)
+    for i in range(match.world.n_robots):
+        match.world.set_wheels(i, 1.2 - 0.1 * i, 1.2 - 0.05 * i)
+    start = time.perf_counter()
+    for _ in range(FRAMES):
+        match.step()
+        if with_json:
+            match.frame_json()
+    return FRAMES / (time.perf_counter() - start)
+
+
+ECHO = """
+import sys, zmq
+socket = zmq.Context().socket(zmq.DEALER)
+socket.connect(sys.argv[1])
+socket.send(b"hello")
+while True:
+    message = socket.recv()
+    if message == b"end":
+        break
+    socket.send(message[:160])
+"""
+
+
+def zmq_round_trips_per_s(payload_bytes: int, rounds: int = 3000) -> float:
+    context = zmq.Context.instance()
+    router = context.socket(zmq.ROUTER)
+    router.setsockopt(zmq.LINGER, 0)
+    router.bind("tcp://127.0.0.1:*")
+    endpoint = router.getsockopt_string(zmq.LAST_ENDPOINT)
+    echoes = [subprocess.Popen([sys.executable, "-c", ECHO, endpoint]) for _ in range(2)]
+    try:
+        peers = [router.recv_multipart()[0] for _ in echoes]
+        payload = b"x" * payload_bytes
+        start = time.perf_counter()
+        for _ in range(rounds):
+            for peer in peers:
+                router.send_multipart([peer, payload])
+            for _ in peers:
+                router.recv_multipart()
+        elapsed = time.perf_counter() - start
+        for peer in peers:
+            router.send_multipart([peer, b"end"])
+    finally:
+        for echo in echoes:
+            try:
+                echo.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                echo.kill()
+        router.close()
+    return rounds / elapsed
+
+
+def lockstep_frames_per_s() -> float:
+    with tempfile.TemporaryDirectory() as tmp:
+        result_path = Path(tmp) / "result.json"
+        env = dict(os.environ, PYTHONPATH=str(ROOT / "sim"))
+        subprocess.run([sys.executable, "-m", "soccersim", "serve", "--port", "0",
+                        "--blue", "chase", "--yellow", "chase", "--duration", str(LOCKSTEP_S),
+                        "--quiet", "--result", str(result_path)],
+                       env=env, check=True, stdout=subprocess.DEVNULL, timeout=600)
+        result = json.loads(result_path.read_text())
+    for side in ("blue", "yellow"):
+        if result["teams"][side]["timeouts"]:
+            raise RuntimeError(f"{side} missed frames: the figure would not be lockstep")
+    return result["frames_per_s"]
+
+
+def main() -> None:
+    frame_bytes = len(Match(MIDDLE).frame_json())
+    bare = best_of(3, bare_pymunk_steps_per_s)
+    world_fps = best_of(3, world_frames_per_s)
+    match_fps = best_of(3, lambda: match_frames_per_s(False))
+    match_json_fps = best_of(3, lambda: match_frames_per_s(True))
+    substeps = World(MIDDLE).substeps
+    print(f"physics 5v5, no clients ({substeps} substeps a frame of 1/60 s):")
+    print(f"  baseline bare pymunk space.step     {bare:10.0f} steps/s")
+    print(f"  World.step (control + substeps)     {world_fps * substeps:10.0f} steps/s"
+          f"  = {world_fps:8.0f} frames/s  ratio to bare {world_fps * substeps / bare:5.2f}")
+    print(f"  Match.step (+ referee)              {match_fps:10.0f} frames/s"
+          f"  ({match_fps / 60:5.0f} x real time)")
+    print(f"  Match.step + frame JSON             {match_json_fps:10.0f} frames/s"
+          f"  (frame of {frame_bytes} bytes)")
+    echo = best_of(2, lambda: zmq_round_trips_per_s(frame_bytes))
+    lockstep = best_of(2, lockstep_frames_per_s)
+    print("lockstep over ZeroMQ, two built-in chase teams as processes:")
+    print(f"  baseline ROUTER echo, 2 DEALERs     {echo:10.0f} round trips/s")
+    print(f"  serve --blue chase --yellow chase   {lockstep:10.0f} frames/s"
+          f"  ({lockstep / 60:5.0f} x real time)  ratio to echo {lockstep / echo:5.2f}")
+    print(f"  targets: >= 20000 physics steps/s, >= 3000 lockstep frames/s")
+
+
+if __name__ == "__main__":
+    main()
