@@ -54,20 +54,22 @@ def bare_pymunk_steps_per_s() -> float:
     world.step()                 # the control bodies get their velocities once
     space = world.space
     step = space.step
-    dt = world.substep_dt_s
-    n = FRAMES * world.substeps
+    dt = world.field.dt_s / 4
+    n = FRAMES * 4
     start = time.perf_counter()
     for _ in range(n):
         step(dt)
     return n / (time.perf_counter() - start)
 
 
-def world_frames_per_s() -> float:
+def world_frames_per_s() -> tuple[float, float]:
+    """Frames per second, and physics steps (substeps) per second."""
     world = placed_world()
     start = time.perf_counter()
     for _ in range(FRAMES):
         world.step()
-    return FRAMES / (time.perf_counter() - start)
+    elapsed = time.perf_counter() - start
+    return FRAMES / elapsed, world.substeps_taken / elapsed
 
 
 def match_frames_per_s(with_json: bool) -> float:
@@ -142,14 +144,13 @@ def lockstep_frames_per_s() -> float:
 def main() -> None:
     frame_bytes = len(Match(MIDDLE).frame_json())
     bare = best_of(3, bare_pymunk_steps_per_s)
-    world_fps = best_of(3, world_frames_per_s)
+    world_fps, world_steps = max(world_frames_per_s() for _ in range(3))
     match_fps = best_of(3, lambda: match_frames_per_s(False))
     match_json_fps = best_of(3, lambda: match_frames_per_s(True))
-    substeps = World(MIDDLE).substeps
-    print(f"physics 5v5, no clients ({substeps} substeps a frame of 1/60 s):")
+    print("physics 5v5, no clients (frames of 1/60 s, 2-6 substeps each):")
     print(f"  baseline bare pymunk space.step     {bare:10.0f} steps/s")
-    print(f"  World.step (control + substeps)     {world_fps * substeps:10.0f} steps/s"
-          f"  = {world_fps:8.0f} frames/s  ratio to bare {world_fps * substeps / bare:5.2f}")
+    print(f"  World.step (control + substeps)     {world_steps:10.0f} steps/s"
+          f"  = {world_fps:8.0f} frames/s  ratio to bare {world_steps / bare:5.2f}")
     print(f"  Match.step (+ referee)              {match_fps:10.0f} frames/s"
           f"  ({match_fps / 60:5.0f} x real time)")
     print(f"  Match.step + frame JSON             {match_json_fps:10.0f} frames/s"

@@ -28,12 +28,15 @@ from .field import Field
 
 log = logging.getLogger(__name__)
 
-# Four substeps of 1/240 s. The ball is capped at 5 m/s (a robot at full
-# speed gives it about 2): it then moves 2.1 cm per substep, its radius, so
-# it never sinks more than a few millimetres into a wall or a robot and
-# never tunnels; robots close at 2.4 m/s at most, 1 cm per substep. (Two
-# or three substeps let a ball at the cap sink 4-7 mm into a wall.)
-SUBSTEPS = 4
+# Substeps per frame: enough that the ball moves at most its radius in one,
+# even if a robot hits it during the frame (which adds at most twice the
+# wheel-speed limit). Collisions are found after the move, so a ball can be
+# seen sunk into a wall by up to one substep of travel, never past its own
+# centre: it never tunnels. At least two substeps, so that robots closing
+# at 2.4 m/s move 1 cm in one. A still ball takes 2, one at the 5 m/s cap
+# 6: most frames cost half of a fixed four, with the same worst case.
+MIN_SUBSTEPS = 2
+MAX_SUBSTEPS = 6
 MAX_BALL_SPEED_MPS = 5.0
 
 _STATE_FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
@@ -52,10 +55,9 @@ class World:
     its spin, which nobody needs).
     """
 
-    def __init__(self, field: Field, substeps: int = SUBSTEPS) -> None:
+    def __init__(self, field: Field) -> None:
         self.field = field
-        self.substeps = substeps
-        self.substep_dt_s = field.dt_s / substeps
+        self.substeps_taken = 0
         self.n_robots = 2 * field.robots_per_team
         self.nan_recoveries = 0
         space = pymunk.Space()
@@ -168,6 +170,10 @@ class World:
         self._speed_mps[robot] = (left + right) / 2.0
         self._omega_rps[robot] = (right - left) / self.field.wheel_track_m
 
+    def wheel_command(self, robot: int) -> tuple[float, float]:
+        """The (speed m/s, turn rate rad/s) a robot's wheels ask for now."""
+        return float(self._speed_mps[robot]), float(self._omega_rps[robot])
+
     def stop_robots(self, first: int, count: int) -> None:
         """Set the wheels of robots first..first+count-1 to zero."""
         self._speed_mps[first:first + count] = 0.0
@@ -211,6 +217,10 @@ class World:
             self._read_state()
         n = self.n_robots
         state = self.state
+        f = self.field
+        ball_speed = math.hypot(state[n, 3], state[n, 4])
+        substeps = min(MAX_SUBSTEPS, max(MIN_SUBSTEPS, math.ceil(
+            (ball_speed + 2.0 * f.max_wheel_speed_mps) * f.dt_s / f.ball_radius_m)))
         vel = self._velocities
         vel[:n + 1] = state[:, 3:6]
         heading = state[:n, 2] + state[:n, 5] * (self.field.dt_s / 2.0)
@@ -219,8 +229,10 @@ class World:
         vel[n + 1:2 * n + 1, 2] = self._omega_rps
         batch.set_space_bodies(self.space, _VELOCITY_FIELDS, self._write)
         space_step = self.space.step
-        for _ in range(self.substeps):
-            space_step(self.substep_dt_s)
+        substep_dt_s = f.dt_s / substeps
+        for _ in range(substeps):
+            space_step(substep_dt_s)
+        self.substeps_taken += substeps
         self._read_state()
         if not np.isfinite(state).all():
             self._recover()

@@ -154,7 +154,7 @@ def test_robots_at_full_speed_against_the_walls_stay_inside(field):
     vmax = field.max_wheel_speed_mps
     # Half a robot minus a little solver slop, which pymunk allows on contact.
     robot_margin_m = field.robot_size_m / 2 * 0.9 - 0.005
-    ball_margin_m = field.ball_radius_m - 0.004
+    ball_margin_m = 0.0        # centre inside the walls: see the next test
     steps = 10_000 if field is MIDDLE else 3_000
     for step in range(steps):
         if step % 300 == 0:
@@ -182,13 +182,15 @@ def test_robots_at_full_speed_against_the_walls_stay_inside(field):
 
 def test_a_ball_at_top_speed_never_leaves_the_field():
     # Fired at the cap from a ring of points in every direction: at walls,
-    # corners, goal posts and the robots standing in its way.
+    # corners, goal posts and the robots standing in its way. It may sink
+    # into a wall by one substep of travel (at most its radius, by the
+    # substep rule), so its centre never crosses a wall face.
     world = World(MIDDLE)
     for i in range(world.n_robots):
         world.place_robot(i, -0.8 + 0.18 * i, 0.35 * (-1) ** i, 0.3 * i)
-    margin_m = MIDDLE.ball_radius_m - 0.004
-    for k in range(24):
-        angle = 2 * math.pi * k / 24
+    margin_m = 0.0
+    for k in range(96):
+        angle = 2 * math.pi * k / 96
         world.place_ball(0.3 * math.cos(3 * angle), 0.25 * math.sin(5 * angle))
         world.ball.velocity = (MAX_BALL_SPEED * math.cos(angle), MAX_BALL_SPEED * math.sin(angle))
         world.sync()
