@@ -11,6 +11,7 @@ import sys
 
 from . import field as fira
 from .server import MODES, TEAM_CHOICES, Server, ServerConfig, write_result
+from .teams import POLICIES
 
 DESCRIPTION = """cpop's robot-soccer simulator (FIRA MiroSot field, pymunk physics,
 JSON over ZeroMQ; the protocol is docs/protocol.md)."""
@@ -104,7 +105,7 @@ def build_parser() -> argparse.ArgumentParser:
     team.add_argument("--connect", default="tcp://127.0.0.1:5555", metavar="ENDPOINT",
                       help="the server's team endpoint (default tcp://127.0.0.1:5555)")
     team.add_argument("--side", choices=fira.SIDES, required=True, help="the side to claim")
-    team.add_argument("--policy", choices=sorted(TEAM_CHOICES[2:]), default="chase",
+    team.add_argument("--policy", choices=sorted(POLICIES), default="chase",
                       help="idle: stand still; chase: drive at the ball (default chase)")
     team.add_argument("--name", default=None, help="team name (default: the policy's)")
     return parser
@@ -182,7 +183,7 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _team(args: argparse.Namespace) -> int:
-    from .teams import POLICIES, TeamClient
+    from .teams import TeamClient
     client = TeamClient(args.connect, args.side, POLICIES[args.policy],
                         args.name or args.policy)
     try:

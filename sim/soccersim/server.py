@@ -31,6 +31,7 @@ log = logging.getLogger(__name__)
 
 TEAM_CHOICES = ("external", "none", *POLICIES)
 DISCONNECT_BYTES = 16 * 1024 * 1024
+OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
 MODES = ("lockstep", "realtime")
 
 
@@ -306,7 +307,12 @@ class Server:
                 self._send_frame(team, with_field)
             else:
                 self._send_frame(team, payload)
-        self.pub.send(payload)
+        if self.match.seq % OBSERVER_FIELD_EVERY == 0:
+            # observers cannot ask for the geometry: they get it regularly
+            with_field = with_field or self.match.frame_json(with_field=True).encode()
+            self.pub.send(with_field)
+        else:
+            self.pub.send(payload)
         for sink in self.sinks:
             sink.frame(self.match, text)
 

@@ -86,6 +86,18 @@ def test_a_whole_match_with_builtin_teams(served_process, tmp_path):
         assert png.size[0] > 300 and png.size[1] > 200
 
 
+def test_view_and_png_frames_headless(served_process, tmp_path):
+    # --view paces the match to the wall clock; with the dummy video driver
+    # it runs without a display. --record FILE.png writes numbered frames.
+    frames = tmp_path / "shot.png"
+    server = served_process("--port", "0", "--blue", "chase", "--yellow", "none",
+                            "--duration", "0.5", "--view", "--record", str(frames),
+                            "--record-fps", "4")
+    assert server.wait(timeout=60) == 0, server.stderr.read()
+    written = sorted(p.name for p in tmp_path.glob("shot-*.png"))
+    assert written == ["shot-000000.png", "shot-000015.png", "shot-000030.png"]
+
+
 def test_serve_and_replay_explain_every_option():
     serve = soccersim("serve", "--help")
     assert serve.returncode == 0

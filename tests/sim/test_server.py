@@ -65,11 +65,15 @@ def test_observers_see_the_same_frames(serve, client):
                 break
         by_seq = {f["seq"]: f for f in frames}
         assert seen and seen[-1]["seq"] == frames[-1]["seq"]
+        # observers get the geometry once a second of sim time
+        assert all(("field" in f) == (f["seq"] % 60 == 0) for f in seen)
+        assert seen[-1]["field"]["length_m"] == 2.2
         for frame in seen:
             if frame["seq"] in by_seq:
-                mine = dict(by_seq[frame["seq"]])
+                mine, theirs = dict(by_seq[frame["seq"]]), dict(frame)
                 mine.pop("field", None)
-                assert frame == mine
+                theirs.pop("field", None)
+                assert theirs == mine
     finally:
         observer.close()
 
