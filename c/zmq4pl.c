@@ -120,7 +120,7 @@ write_zctx(IOSTREAM *s, atom_t a, int flags)
 
 static PL_blob_t zctx_blob =
 { PL_BLOB_MAGIC,
-  PL_BLOB_UNIQUE|PL_BLOB_NOCOPY,
+  PL_BLOB_NOCOPY,
   "zmq_context",
   release_zctx_blob,
   compare_by_address,
@@ -201,7 +201,7 @@ write_zsock(IOSTREAM *s, atom_t a, int flags)
 
 static PL_blob_t zsock_blob =
 { PL_BLOB_MAGIC,
-  PL_BLOB_UNIQUE|PL_BLOB_NOCOPY,
+  PL_BLOB_NOCOPY,
   "zmq_socket",
   release_zsock_blob,
   compare_by_address,
