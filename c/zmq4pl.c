@@ -17,10 +17,14 @@
     identity, say) is bytes(ByteList), which sends back the same bytes.
 */
 
+#define _GNU_SOURCE             /* newlocale(), uselocale() */
 #include <SWI-Prolog.h>
 #include <SWI-Stream.h>
 #include <zmq.h>
 #include <errno.h>
+#include <inttypes.h>
+#include <locale.h>
+#include <math.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -1146,6 +1150,627 @@ pl_zmq_poll(term_t titems, term_t ttimeout, term_t tready)
 
 
 		 /*******************************
+		 *             JSON             *
+		 *******************************/
+
+/* The JSON helpers read and write the terms of library(http/json)'s
+ * json_read_dict/3 (objects as dicts with atom keys, strings as strings,
+ * true/false/null as atoms) in C: a frame arrives sixty times a second
+ * and the Prolog reader and writer cost several times the round trip.
+ */
+
+#define JSON_MAX_DEPTH 512
+
+static atom_t ATOM_null;
+static locale_t c_numeric;      /* strtod() and "%.17g" in the C locale */
+
+static int
+json_syntax_error(const char *what)
+{ term_t ex = PL_new_term_ref();
+
+  if ( !ex ||
+       !PL_unify_term(ex,
+		      PL_FUNCTOR_CHARS, "error", 2,
+		        PL_FUNCTOR_CHARS, "syntax_error", 1,
+		          PL_FUNCTOR_CHARS, "json", 1,
+		            PL_CHARS, what,
+		        PL_VARIABLE) )
+    return FALSE;
+  return PL_raise_exception(ex);
+}
+
+		 /* writing */
+
+typedef struct obuf
+{ char  *data;
+  size_t len;
+  size_t size;
+} obuf;
+
+static int
+ob_put(obuf *b, const char *s, size_t n)
+{ if ( b->len + n > b->size )
+  { size_t size = b->size ? b->size : 4096;
+    while ( size < b->len + n )
+      size *= 2;
+    char *data = realloc(b->data, size);
+    if ( !data )
+      return PL_resource_error("memory");
+    b->data = data;
+    b->size = size;
+  }
+  memcpy(b->data + b->len, s, n);
+  b->len += n;
+  return TRUE;
+}
+
+#define OB_LIT(b, s) ob_put(b, s, sizeof(s)-1)
+
+/* RFC 8259 section 7: '"', '\' and control characters are escaped, the
+ * rest is copied as UTF-8.
+ */
+static int
+ob_string(obuf *b, const char *s, size_t n)
+{ size_t start = 0;
+
+  if ( !OB_LIT(b, "\"") )
+    return FALSE;
+  for(size_t i = 0; i < n; i++)
+  { unsigned char c = (unsigned char)s[i];
+    char esc[8];
+    const char *e = NULL;
+
+    if ( c == '"' )       e = "\\\"";
+    else if ( c == '\\' ) e = "\\\\";
+    else if ( c == '\n' ) e = "\\n";
+    else if ( c == '\r' ) e = "\\r";
+    else if ( c == '\t' ) e = "\\t";
+    else if ( c == '\b' ) e = "\\b";
+    else if ( c == '\f' ) e = "\\f";
+    else if ( c < 0x20 )
+    { snprintf(esc, sizeof(esc), "\\u%04x", c);
+      e = esc;
+    }
+    if ( e )
+    { if ( !ob_put(b, s+start, i-start) || !ob_put(b, e, strlen(e)) )
+	return FALSE;
+      start = i+1;
+    }
+  }
+  return ob_put(b, s+start, n-start) && OB_LIT(b, "\"");
+}
+
+static int
+ob_text(obuf *b, term_t t)
+{ char  *s;
+  size_t n;
+
+  return PL_get_nchars(t, &n, &s, CVT_ATOM|CVT_STRING|BUF_STACK|REP_UTF8|CVT_EXCEPTION) &&
+	 ob_string(b, s, n);
+}
+
+/* The shortest of %.15g, %.16g, %.17g that reads back as the same float,
+ * with ".0" if it would read as an integer.
+ */
+static int
+ob_float(obuf *b, term_t t, double f)
+{ char s[40];
+
+  if ( !isfinite(f) )
+    return PL_domain_error("json_number", t);
+  locale_t old = uselocale(c_numeric);
+  for(int precision = 15; precision <= 17; precision++)
+  { snprintf(s, sizeof(s), "%.*g", precision, f);
+    if ( strtod(s, NULL) == f )
+      break;
+  }
+  uselocale(old);
+  if ( !strpbrk(s, ".e") )
+    strcat(s, ".0");
+  return ob_put(b, s, strlen(s));
+}
+
+static int json_write(obuf *b, term_t t, int depth);
+
+static int
+json_write_dict(obuf *b, term_t t, int depth)
+{ size_t arity, n;
+  atom_t name;
+
+  if ( !PL_get_name_arity(t, &name, &arity) )
+    return FALSE;
+  n = (arity - 1) / 2;
+
+  /* members in the standard order of their keys, as json_write_dict/3 */
+  term_t keys   = PL_new_term_refs((int)(n ? n : 1));
+  term_t values = PL_new_term_refs((int)(n ? n : 1));
+  for(size_t i = 0; i < n; i++)
+  { _PL_get_arg(2*i+2, t, values+i);
+    _PL_get_arg(2*i+3, t, keys+i);
+    for(size_t j = i; j > 0 && PL_compare(keys+j-1, keys+j) > 0; j--)
+    { term_t tmp = PL_new_term_ref();
+      if ( !PL_put_term(tmp, keys+j) || !PL_put_term(keys+j, keys+j-1) ||
+	   !PL_put_term(keys+j-1, tmp) ||
+	   !PL_put_term(tmp, values+j) || !PL_put_term(values+j, values+j-1) ||
+	   !PL_put_term(values+j-1, tmp) )
+	return FALSE;
+    }
+  }
+
+  if ( !OB_LIT(b, "{") )
+    return FALSE;
+  for(size_t i = 0; i < n; i++)
+  { int64_t k;
+
+    if ( i > 0 && !OB_LIT(b, ",") )
+      return FALSE;
+    if ( PL_get_int64(keys+i, &k) )
+    { char s[32];
+      snprintf(s, sizeof(s), "\"%" PRId64 "\"", k);
+      if ( !ob_put(b, s, strlen(s)) )
+	return FALSE;
+    } else if ( !ob_text(b, keys+i) )
+      return FALSE;
+    if ( !OB_LIT(b, ":") || !json_write(b, values+i, depth+1) )
+      return FALSE;
+  }
+  return OB_LIT(b, "}");
+}
+
+static int
+json_write(obuf *b, term_t t, int depth)
+{ if ( depth > JSON_MAX_DEPTH )
+    return PL_resource_error("json_depth");
+
+  switch(PL_term_type(t))
+  { case PL_ATOM:
+    { atom_t a;
+      if ( !PL_get_atom(t, &a) )
+	return FALSE;
+      if ( a == ATOM_true )  return OB_LIT(b, "true");
+      if ( a == ATOM_false ) return OB_LIT(b, "false");
+      if ( a == ATOM_null )  return OB_LIT(b, "null");
+      return ob_text(b, t);
+    }
+    case PL_STRING:
+      return ob_text(b, t);
+    case PL_INTEGER:
+    { int64_t i;
+      char  *s;
+      size_t n;
+      if ( PL_get_int64(t, &i) )
+      { char buf[32];
+	snprintf(buf, sizeof(buf), "%" PRId64, i);
+	return ob_put(b, buf, strlen(buf));
+      }
+      return PL_get_nchars(t, &n, &s, CVT_INTEGER|BUF_STACK|CVT_EXCEPTION) &&
+	     ob_put(b, s, n);
+    }
+    case PL_RATIONAL:
+    case PL_FLOAT:
+    { double f;
+      if ( !PL_get_float(t, &f) )
+	return PL_type_error("json_term", t);
+      return ob_float(b, t, f);
+    }
+    case PL_NIL:
+      return OB_LIT(b, "[]");
+    case PL_LIST_PAIR:
+    { term_t tail = PL_copy_term_ref(t);
+      term_t head = PL_new_term_ref();
+      size_t len;
+      if ( PL_skip_list(t, 0, &len) != PL_LIST )
+	return PL_type_error("json_term", t);
+      if ( !OB_LIT(b, "[") )
+	return FALSE;
+      for(int first = TRUE; PL_get_list(tail, head, tail); first = FALSE)
+      { if ( (!first && !OB_LIT(b, ",")) || !json_write(b, head, depth+1) )
+	  return FALSE;
+      }
+      return OB_LIT(b, "]");
+    }
+    case PL_DICT:
+      return json_write_dict(b, t, depth);
+    default:
+      return PL_type_error("json_term", t);
+  }
+}
+
+static foreign_t
+pl_json_compact_string(term_t json, term_t string)
+{ obuf b = { NULL, 0, 0 };
+  int  rc;
+
+  PL_STRINGS_MARK();
+  rc = json_write(&b, json, 0);
+  PL_STRINGS_RELEASE();
+  rc = rc && PL_unify_chars(string, PL_STRING|REP_UTF8, b.len, b.data ? b.data : "");
+  free(b.data);
+  return rc;
+}
+
+static foreign_t
+pl_zmq_send_json(term_t ts, term_t json)
+{ zsock *s;
+  obuf   b = { NULL, 0, 0 };
+  int    rc;
+
+  if ( !get_zsock(ts, &s) )
+    return FALSE;
+  PL_STRINGS_MARK();
+  rc = json_write(&b, json, 0);
+  PL_STRINGS_RELEASE();
+  if ( rc )
+  { int timeout = socket_timeout(s, ZMQ_SNDTIMEO);
+    rc = send_frame(s, ts, b.data ? b.data : "", b.len, 0, timeout,
+		    deadline_after(timeout));
+  }
+  free(b.data);
+  return rc;
+}
+
+		 /* reading */
+
+typedef struct jparser
+{ const char *p;
+  const char *end;
+  obuf        str;              /* the current string, unescaped */
+} jparser;
+
+static void
+jp_ws(jparser *jp)
+{ while ( jp->p < jp->end &&
+	  (*jp->p == ' ' || *jp->p == '\t' || *jp->p == '\n' || *jp->p == '\r') )
+    jp->p++;
+}
+
+static int
+jp_literal(jparser *jp, const char *word, atom_t a, term_t t)
+{ size_t n = strlen(word);
+
+  if ( (size_t)(jp->end - jp->p) >= n && memcmp(jp->p, word, n) == 0 )
+  { jp->p += n;
+    return PL_put_atom(t, a);
+  }
+  return json_syntax_error("illegal_json");
+}
+
+static int
+hex4(const char *p, unsigned *v)
+{ *v = 0;
+  for(int i = 0; i < 4; i++)
+  { char c = p[i];
+    *v <<= 4;
+    if ( c >= '0' && c <= '9' )      *v |= (unsigned)(c - '0');
+    else if ( c >= 'a' && c <= 'f' ) *v |= (unsigned)(c - 'a' + 10);
+    else if ( c >= 'A' && c <= 'F' ) *v |= (unsigned)(c - 'A' + 10);
+    else return FALSE;
+  }
+  return TRUE;
+}
+
+static int
+ob_utf8(obuf *b, unsigned cp)
+{ char s[4];
+  size_t n;
+
+  if ( cp < 0x80 )       { s[0] = (char)cp; n = 1; }
+  else if ( cp < 0x800 ) { s[0] = (char)(0xC0|(cp>>6)); s[1] = (char)(0x80|(cp&0x3F)); n = 2; }
+  else if ( cp < 0x10000 )
+  { s[0] = (char)(0xE0|(cp>>12)); s[1] = (char)(0x80|((cp>>6)&0x3F));
+    s[2] = (char)(0x80|(cp&0x3F)); n = 3;
+  } else
+  { s[0] = (char)(0xF0|(cp>>18)); s[1] = (char)(0x80|((cp>>12)&0x3F));
+    s[2] = (char)(0x80|((cp>>6)&0x3F)); s[3] = (char)(0x80|(cp&0x3F)); n = 4;
+  }
+  return ob_put(b, s, n);
+}
+
+/* The string at jp->p (after its '"') into jp->str, unescaped */
+static int
+jp_string_chars(jparser *jp)
+{ jp->str.len = 0;
+
+  for(;;)
+  { const char *start = jp->p;
+
+    while ( jp->p < jp->end && *jp->p != '"' && *jp->p != '\\' &&
+	    (unsigned char)*jp->p >= 0x20 )
+      jp->p++;
+    if ( !ob_put(&jp->str, start, (size_t)(jp->p - start)) )
+      return FALSE;
+    if ( jp->p >= jp->end )
+      return json_syntax_error("eof_in_string");
+    if ( *jp->p == '"' )
+    { jp->p++;
+      return TRUE;
+    }
+    if ( (unsigned char)*jp->p < 0x20 )
+      return json_syntax_error("illegal_string");
+
+    /* an escape */
+    if ( jp->end - jp->p < 2 )
+      return json_syntax_error("eof_in_string");
+    char c = jp->p[1];
+    const char *simple = strchr("\"\\/bfnrt", c);
+    if ( c && simple )
+    { static const char plain[] = "\"\\/\b\f\n\r\t";
+      if ( !ob_put(&jp->str, &plain[simple - "\"\\/bfnrt"], 1) )
+	return FALSE;
+      jp->p += 2;
+    } else if ( c == 'u' )
+    { unsigned cp, low;
+      if ( jp->end - jp->p < 6 || !hex4(jp->p+2, &cp) )
+	return json_syntax_error("illegal_string_escape");
+      jp->p += 6;
+      if ( cp >= 0xD800 && cp <= 0xDBFF )
+      { if ( jp->end - jp->p < 6 || jp->p[0] != '\\' || jp->p[1] != 'u' ||
+	     !hex4(jp->p+2, &low) || low < 0xDC00 || low > 0xDFFF )
+	  return json_syntax_error("illegal_surrogate_pair");
+	cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
+	jp->p += 6;
+      } else if ( cp >= 0xDC00 && cp <= 0xDFFF )
+	return json_syntax_error("illegal_surrogate_pair");
+      if ( !ob_utf8(&jp->str, cp) )
+	return FALSE;
+    } else
+      return json_syntax_error("illegal_string_escape");
+  }
+}
+
+static int
+jp_number(jparser *jp, term_t t)
+{ const char *s = jp->p;
+  const char *p = s;
+  int is_float = FALSE;
+
+  if ( p < jp->end && *p == '-' )
+    p++;
+  if ( p < jp->end && *p == '0' )
+    p++;
+  else if ( p < jp->end && *p >= '1' && *p <= '9' )
+  { while ( p < jp->end && *p >= '0' && *p <= '9' )
+      p++;
+  } else
+    return json_syntax_error("illegal_number");
+  if ( p < jp->end && *p == '.' )
+  { is_float = TRUE;
+    p++;
+    if ( !(p < jp->end && *p >= '0' && *p <= '9') )
+      return json_syntax_error("illegal_number");
+    while ( p < jp->end && *p >= '0' && *p <= '9' )
+      p++;
+  }
+  if ( p < jp->end && (*p == 'e' || *p == 'E') )
+  { is_float = TRUE;
+    p++;
+    if ( p < jp->end && (*p == '+' || *p == '-') )
+      p++;
+    if ( !(p < jp->end && *p >= '0' && *p <= '9') )
+      return json_syntax_error("illegal_number");
+    while ( p < jp->end && *p >= '0' && *p <= '9' )
+      p++;
+  }
+  jp->p = p;
+
+  char   buf[64];
+  size_t n = (size_t)(p - s);
+  if ( !is_float && n <= 18 )
+  { memcpy(buf, s, n);
+    buf[n] = 0;
+    return PL_put_int64(t, strtoll(buf, NULL, 10));
+  }
+  jp->str.len = 0;
+  if ( !ob_put(&jp->str, s, n) || !ob_put(&jp->str, "", 1) )
+    return FALSE;
+  if ( !is_float )              /* a big integer: Prolog reads it */
+    return PL_put_term_from_chars(t, REP_UTF8, n, jp->str.data);
+
+  locale_t old = uselocale(c_numeric);
+  errno = 0;
+  double f = strtod(jp->str.data, NULL);
+  int range = (errno == ERANGE && !isfinite(f) ? FALSE : TRUE);
+  uselocale(old);
+  if ( !range )
+    return json_syntax_error("illegal_number");
+  return PL_put_float(t, f);
+}
+
+static int jp_value(jparser *jp, term_t t, int depth);
+
+static int
+jp_object(jparser *jp, term_t t, int depth)
+{ size_t  n = 0, size = 16;
+  atom_t *keys = malloc(size * sizeof(atom_t));
+  term_t *vals = NULL;
+  term_t  values = 0;
+  int     rc = FALSE;
+  fid_t   fid = PL_open_foreign_frame();
+
+  if ( !keys || !fid )
+  { rc = PL_resource_error("memory");
+    goto out;
+  }
+  jp->p++;                      /* '{' */
+  jp_ws(jp);
+  if ( jp->p < jp->end && *jp->p == '}' )
+  { jp->p++;
+    rc = PL_put_dict(t, 0, 0, NULL, 0);
+    goto out;
+  }
+  for(;;)
+  { jp_ws(jp);
+    if ( jp->p >= jp->end || *jp->p != '"' )
+    { rc = json_syntax_error("illegal_object");
+      break;
+    }
+    jp->p++;
+    if ( !jp_string_chars(jp) )
+      break;
+    if ( n == size )
+    { atom_t *k2 = realloc(keys, 2 * size * sizeof(atom_t));
+      if ( !k2 )
+      { rc = PL_resource_error("memory");
+	break;
+      }
+      keys = k2;
+      size *= 2;
+    }
+    keys[n] = PL_new_atom_mbchars(REP_UTF8, jp->str.len, jp->str.data);
+    term_t v = PL_new_term_ref();
+    term_t *v2 = realloc(vals, (n+1) * sizeof(term_t));
+    if ( !v2 )
+    { PL_unregister_atom(keys[n]);
+      rc = PL_resource_error("memory");
+      break;
+    }
+    vals = v2;
+    vals[n++] = v;
+    jp_ws(jp);
+    if ( jp->p >= jp->end || *jp->p != ':' )
+    { rc = json_syntax_error("illegal_object");
+      break;
+    }
+    jp->p++;
+    if ( !jp_value(jp, v, depth+1) )
+      break;
+    jp_ws(jp);
+    if ( jp->p < jp->end && *jp->p == ',' )
+    { jp->p++;
+      continue;
+    }
+    if ( jp->p < jp->end && *jp->p == '}' )
+    { jp->p++;
+      values = PL_new_term_refs((int)n);
+      rc = TRUE;
+      for(size_t i = 0; rc && i < n; i++)
+	rc = PL_put_term(values+i, vals[i]);
+      /* PL_put_dict() may raise duplicate_key and yet say TRUE */
+      rc = rc && PL_put_dict(t, 0, n, keys, values) && !PL_exception(0);
+      break;
+    }
+    rc = json_syntax_error(jp->p >= jp->end ? "unexpected_end_of_file" : "illegal_object");
+    break;
+  }
+
+out:
+  for(size_t i = 0; i < n; i++)
+    PL_unregister_atom(keys[i]);
+  free(vals);
+  free(keys);
+  if ( fid )                    /* t is older than the frame: it keeps the dict */
+    PL_close_foreign_frame(fid);
+  return rc;
+}
+
+static int
+jp_array(jparser *jp, term_t t, int depth)
+{ term_t list = PL_new_term_ref();
+  term_t tail = PL_copy_term_ref(list);
+  term_t head = PL_new_term_ref();
+  term_t v    = PL_new_term_ref();
+
+  jp->p++;                      /* '[' */
+  jp_ws(jp);
+  if ( jp->p < jp->end && *jp->p == ']' )
+  { jp->p++;
+    return PL_put_nil(t);
+  }
+  for(;;)
+  { if ( !jp_value(jp, v, depth+1) ||
+	 !PL_unify_list(tail, head, tail) ||
+	 !PL_unify(head, v) )
+      return FALSE;
+    jp_ws(jp);
+    if ( jp->p < jp->end && *jp->p == ',' )
+    { jp->p++;
+      continue;
+    }
+    if ( jp->p < jp->end && *jp->p == ']' )
+    { jp->p++;
+      return PL_unify_nil(tail) && PL_put_term(t, list);
+    }
+    return json_syntax_error(jp->p >= jp->end ? "unexpected_end_of_file" : "illegal_array");
+  }
+}
+
+static int
+jp_value(jparser *jp, term_t t, int depth)
+{ if ( depth > JSON_MAX_DEPTH )
+    return json_syntax_error("too_deep");
+  jp_ws(jp);
+  if ( jp->p >= jp->end )
+    return json_syntax_error("unexpected_end_of_file");
+
+  switch(*jp->p)
+  { case '{':
+      return jp_object(jp, t, depth);
+    case '[':
+      return jp_array(jp, t, depth);
+    case '"':
+      jp->p++;
+      return jp_string_chars(jp) &&
+	     PL_put_chars(t, PL_STRING|REP_UTF8, jp->str.len, jp->str.data ? jp->str.data : "");
+    case 't':
+      return jp_literal(jp, "true", ATOM_true, t);
+    case 'f':
+      return jp_literal(jp, "false", ATOM_false, t);
+    case 'n':
+      return jp_literal(jp, "null", ATOM_null, t);
+    default:
+      return jp_number(jp, t);
+  }
+}
+
+/* One JSON value, and nothing but layout after it */
+static int
+json_parse(const char *data, size_t len, term_t out)
+{ jparser jp = { data, data + len, { NULL, 0, 0 } };
+  term_t  v = PL_new_term_ref();
+  int     rc;
+
+  if ( !valid_utf8((const unsigned char *)data, len) )
+    return json_syntax_error("invalid_utf8");
+  rc = jp_value(&jp, v, 0);
+  if ( rc )
+  { jp_ws(&jp);
+    if ( jp.p < jp.end )
+      rc = json_syntax_error("trailing_text");
+  }
+  free(jp.str.data);
+  return rc && PL_unify(out, v);
+}
+
+static foreign_t
+pl_json_parse_string(term_t text, term_t json)
+{ char  *s;
+  size_t n;
+  int    rc;
+
+  PL_STRINGS_MARK();
+  rc = PL_get_nchars(text, &n, &s, CVT_ATOM|CVT_STRING|CVT_LIST|BUF_STACK|REP_UTF8|CVT_EXCEPTION) &&
+       json_parse(s, n, json);
+  PL_STRINGS_RELEASE();
+  return rc;
+}
+
+static foreign_t
+pl_zmq_recv_json(term_t ts, term_t json, term_t ttimeout)
+{ zsock    *s;
+  zmq_msg_t msg;
+  int       timeout, rc;
+
+  if ( !get_zsock(ts, &s) || !get_timeout(ttimeout, &timeout) )
+    return FALSE;
+  zmq_msg_init(&msg);
+  rc = recv_frame(s, ts, &msg, timeout, deadline_after(timeout)) &&
+       json_parse(zmq_msg_data(&msg), zmq_msg_size(&msg), json);
+  zmq_msg_close(&msg);
+  return rc;
+}
+
+
+		 /*******************************
 		 *           INSTALL            *
 		 *******************************/
 
@@ -1158,6 +1783,8 @@ install_zmq4pl(void)
   ATOM_dontwait = PL_new_atom("dontwait");
   ATOM_in       = PL_new_atom("in");
   ATOM_out      = PL_new_atom("out");
+  ATOM_null     = PL_new_atom("null");
+  c_numeric     = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
   FUNCTOR_bytes1     = PL_new_functor(PL_new_atom("bytes"), 1);
   FUNCTOR_minus2     = PL_new_functor(PL_new_atom("-"), 2);
   FUNCTOR_error2     = PL_new_functor(PL_new_atom("error"), 2);
@@ -1185,4 +1812,8 @@ install_zmq4pl(void)
   PL_register_foreign("zmq_send_multipart", 2, pl_zmq_send_multipart, 0);
   PL_register_foreign("zmq_recv_multipart", 3, pl_zmq_recv_multipart, 0);
   PL_register_foreign("zmq_poll",           3, pl_zmq_poll,           0);
+  PL_register_foreign("zmq_send_json",      2, pl_zmq_send_json,      0);
+  PL_register_foreign("zmq_recv_json",      3, pl_zmq_recv_json,      0);
+  PL_register_foreign("json_compact_string", 2, pl_json_compact_string, 0);
+  PL_register_foreign("json_parse_string",  2, pl_json_parse_string,  0);
 }

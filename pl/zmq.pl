@@ -22,12 +22,9 @@
             zmq_poll/3,                 % +Items, +TimeoutMs, -Ready
             zmq_send_json/2,            % +Socket, +JSON
             zmq_recv_json/3,            % +Socket, -JSON, +TimeoutMs
-            zmq_recv_json/4,            % +Socket, -JSON, +TimeoutMs, +Options
-            json_compact_string/2       % +JSON, -String
+            json_compact_string/2,      % +JSON, -String
+            json_parse_string/2         % +Text, -JSON
           ]).
-:- use_module(library(http/json), [json_read_dict/3]).
-:- use_module(library(error), [type_error/2, domain_error/2, syntax_error/1]).
-:- use_module(library(apply), [maplist/2]).
 
 /** <module> ZeroMQ for SWI-Prolog
 
@@ -249,173 +246,52 @@ zmq_bind(Socket, Endpoint, Bound) :-
 
 %!  zmq_send_json(+Socket, +JSON) is semidet.
 %
-%   Send JSON as one frame of compact JSON text (no spaces), see
-%   json_compact_string/2. Fails as zmq_send/2.
+%   Send JSON as one frame of compact JSON text, as json_compact_string/2
+%   writes it. Fails as zmq_send/2.
 %
 %   @error type_error(json_term, Term) for a term that is not JSON.
-
-zmq_send_json(Socket, JSON) :-
-    json_compact_string(JSON, String),
-    zmq_send(Socket, String).
+%   @error domain_error(json_number, Float) for NaN or an infinity.
 
 %!  zmq_recv_json(+Socket, -JSON, +TimeoutMs) is semidet.
-%!  zmq_recv_json(+Socket, -JSON, +TimeoutMs, +Options) is semidet.
 %
-%   Receive one frame and parse it as JSON with json_read_dict/3 (and
-%   its Options): objects become dicts, strings strings. Fails if no
-%   frame came within TimeoutMs. The message is consumed even if it is
+%   Receive one frame and parse it as json_parse_string/2 does. Fails if
+%   no frame came within TimeoutMs. The frame is consumed even if it is
 %   not JSON, so a caller can catch the error and go on with the next.
 %
-%   @error syntax_error(json(What)) if the frame is not one JSON value
-%   (What as library(http/json) says, or `trailing_text`, or
-%   `invalid_utf8`).
-
-zmq_recv_json(Socket, JSON, TimeoutMs) :-
-    zmq_recv_json(Socket, JSON, TimeoutMs, []).
-
-zmq_recv_json(Socket, JSON, TimeoutMs, Options) :-
-    zmq_recv(Socket, Data, TimeoutMs),
-    (   string(Data)
-    ->  setup_call_cleanup(
-            open_string(Data, In),
-            read_one_json(In, JSON0, Options),
-            close(In)),
-        JSON = JSON0
-    ;   syntax_error(json(invalid_utf8))
-    ).
-
-read_one_json(In, JSON, Options) :-
-    json_read_dict(In, JSON, Options),
-    read_string(In, _, Rest),
-    (   split_string(Rest, "", " \t\r\n", [""])
-    ->  true
-    ;   syntax_error(json(trailing_text))
-    ).
+%   @error syntax_error(json(What)) if the frame is not one JSON value.
+%   @error duplicate_key(Key) if an object has Key twice.
 
 %!  json_compact_string(+JSON, -String) is det.
 %
-%   String is JSON as JSON text without any layout. JSON is a dict
-%   (an object; its tag is not written), a list (an array), a string or
-%   an atom other than `true`, `false` and `null` (a string), a number,
-%   or one of those three atoms. Keys are atoms or integers. The writer
-%   of library(http/json) always puts spaces after `,`; frames sixty
-%   times a second are worth the bytes.
+%   String is JSON as JSON text without any layout. JSON is a term as
+%   json_read_dict/3 of library(http/json) makes them: a dict (an object,
+%   members in the standard order of the keys, tag not written), a list
+%   (an array), a string or an atom other than `true`, `false` and `null`
+%   (a string), a number, or one of those three atoms. Keys are atoms or
+%   integers. Floats are written with the fewest digits that read back
+%   the same. library(http/json) always puts a space after `,`; this
+%   writer, in C, is also several times faster, which a frame sixty
+%   times a second is worth.
 %
 %   @error type_error(json_term, Term) for a term that is not JSON.
 %   @error domain_error(json_number, Float) for NaN or an infinity,
 %   which JSON cannot say.
 
-json_compact_string(JSON, String) :-
-    with_output_to(string(String), write_json(JSON)).
-
-write_json(Var) :-
-    var(Var),
-    !,
-    type_error(json_term, Var).
-write_json(Dict) :-
-    is_dict(Dict),
-    !,
-    dict_pairs(Dict, _, Pairs),
-    put_char('{'),
-    write_members(Pairs),
-    put_char('}').
-write_json(List) :-
-    is_list(List),
-    !,
-    put_char('['),
-    write_elements(List),
-    put_char(']').
-write_json(String) :-
-    string(String),
-    !,
-    write_json_string(String).
-write_json(Atom) :-
-    atom(Atom),
-    !,
-    (   json_constant(Atom)
-    ->  write(Atom)
-    ;   write_json_string(Atom)
-    ).
-write_json(Int) :-
-    integer(Int),
-    !,
-    write(Int).
-write_json(Float) :-
-    float(Float),
-    !,
-    (   float_class(Float, Class),
-        memberchk(Class, [nan, infinite])
-    ->  domain_error(json_number, Float)
-    ;   write(Float)
-    ).
-write_json(Number) :-
-    rational(Number),
-    !,
-    Float is float(Number),
-    write_json(Float).
-write_json(Term) :-
-    type_error(json_term, Term).
-
-json_constant(true).
-json_constant(false).
-json_constant(null).
-
-write_members([]).
-write_members([Key-Value|Pairs]) :-
-    (   integer(Key)
-    ->  format('"~d"', [Key])
-    ;   write_json_string(Key)
-    ),
-    put_char(':'),
-    write_json(Value),
-    (   Pairs == []
-    ->  true
-    ;   put_char(','),
-        write_members(Pairs)
-    ).
-
-write_elements([]).
-write_elements([Value|Values]) :-
-    write_json(Value),
-    (   Values == []
-    ->  true
-    ;   put_char(','),
-        write_elements(Values)
-    ).
-
-%   RFC 8259 section 7: '"', '\' and the control characters are escaped;
-%   everything else goes out as itself, in UTF-8.
-write_json_string(Text) :-
-    put_char('"'),
-    (   text_needs_escape(Text)
-    ->  atom_codes(Text, Codes),
-        maplist(put_json_code, Codes)
-    ;   write(Text)
-    ),
-    put_char('"').
-
-text_needs_escape(Text) :-
-    sub_atom(Text, _, 1, _, Char),
-    char_code(Char, Code),
-    (   Code < 0'\s
-    ;   Char == '"'
-    ;   Char == '\\'
-    ),
-    !.
-
-put_json_code(0'") :- !, write('\\"').
-put_json_code(0'\\) :- !, write('\\\\').
-put_json_code(0'\n) :- !, write('\\n').
-put_json_code(0'\r) :- !, write('\\r').
-put_json_code(0'\t) :- !, write('\\t').
-put_json_code(0'\b) :- !, write('\\b').
-put_json_code(0'\f) :- !, write('\\f').
-put_json_code(Code) :-
-    Code < 0'\s,
-    !,
-    format('\\u~|~`0t~16r~4+', [Code]).
-put_json_code(Code) :-
-    put_code(Code).
+%!  json_parse_string(+Text, -JSON) is det.
+%
+%   JSON is the value of the JSON text Text (a string, atom or code
+%   list), as json_read_dict/3 reads it with its default options:
+%   objects become dicts with atom keys and an unbound tag, strings
+%   strings, and `true`, `false` and `null` atoms. Text must hold one
+%   value and nothing else but layout. RFC 8259, read in C.
+%
+%   @error syntax_error(json(What)) if Text is not one JSON value; What
+%   is one of `illegal_json`, `illegal_number`, `illegal_object`,
+%   `illegal_array`, `illegal_string`, `illegal_string_escape`,
+%   `illegal_surrogate_pair`, `eof_in_string`,
+%   `unexpected_end_of_file`, `trailing_text`, `invalid_utf8`,
+%   `too_deep` (more than 512 levels).
+%   @error duplicate_key(Key) if an object has Key twice.
 
 :- multifile prolog:error_message//1.
 

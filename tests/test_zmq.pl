@@ -10,6 +10,7 @@
 :- use_module(library(lists), [member/2, subtract/3]).
 :- use_module(library(apply), [maplist/2]).
 :- use_module(library(yall)).
+:- use_module(library(http/json), [atom_json_dict/3]).
 
 :- prolog_load_context(directory, Dir),
    asserta(user:file_search_path(cpop_tests, Dir)).
@@ -518,6 +519,25 @@ test(json_is_compact) :-
     json_compact_string(_{b:[1, 2.5, "x"], a:_{c:null}, d:true}, S),
     assertion(S == "{\"a\":{\"c\":null},\"b\":[1,2.5,\"x\"],\"d\":true}").
 
+test(json_numbers_read_back_as_written) :-
+    json_compact_string([1.0, 0.1, -0.0, 20.566, 1.0e300, 123456789012345678901234567890, -7], S),
+    assertion(S == "[1.0,0.1,-0.0,20.566,1e+300,123456789012345678901234567890,-7]"),
+    json_parse_string(S, Back),
+    assertion(Back == [1.0, 0.1, -0.0, 20.566, 1.0e300, 123456789012345678901234567890, -7]).
+
+%   library(http/json) is the reference: the C reader and writer agree
+%   with json_read_dict/3 on the sample, both ways.
+test(json_agrees_with_library_http_json) :-
+    json_sample(Sample),
+    json_compact_string(Sample, Ours),
+    atom_json_dict(Ours, TheirReading, []),
+    assertion(TheirReading =@= Sample),
+    atom_json_dict(Theirs, Sample, []),
+    json_parse_string(Theirs, OurReading),
+    assertion(OurReading =@= Sample),
+    json_parse_string(" { \"a\" : [ 1 , { } , [ ] ] , \"\\u00e9\\ud83d\\ude00\" : \"\\/\" } ", Spaced),
+    assertion(Spaced =@= _{a:[1, _{}, []], 'é😀':"/"}).
+
 test(json_round_trip, [forall(member(T, [inproc, tcp]))]) :-
     json_sample(Sample),
     with_zmq_context(json_round_trip(T, Sample)).
@@ -539,10 +559,17 @@ json_bad_input_raises_and_next_message_is_read(Ctx) :-
     zmq_send(A, "{\"a\":1} trailing"),
     zmq_send(A, bytes([123, 255, 125])),
     zmq_send(A, ""),
+    zmq_send(A, "[1, 2"),
+    zmq_send(A, "\"\\ud800 lone surrogate\""),
+    zmq_send(A, "01"),
+    zmq_send(A, "nul"),
+    zmq_send(A, "{\"a\":1,\"a\":2}"),
     zmq_send_json(A, _{ok:true}),
-    forall(between(1, 4, _),
+    forall(between(1, 8, _),
            ( catch(zmq_recv_json(B, _, 5000), E, true),
              assertion(subsumes_term(error(syntax_error(json(_)), _), E)) )),
+    catch(zmq_recv_json(B, _, 5000), Dup, true),
+    assertion(subsumes_term(error(duplicate_key(a), _), Dup)),
     recv_json_now(B, Good),
     assertion(Good =@= _{ok:true}),
     catch(zmq_send_json(A, point(1, 2)), E1, true),
