@@ -308,15 +308,19 @@ block_in_recv(Parent, Ctx) :-
     thread_send_message(Parent, ready(Me)),
     zmq_recv(Pull, _, infinite).
 
-test(time_limit_interrupts_recv_and_poll) :-
-    with_zmq_context(time_limit_interrupts_recv_and_poll).
+test(time_limit_interrupts_recv_send_and_poll) :-
+    with_zmq_context(time_limit_interrupts_recv_send_and_poll).
 
-time_limit_interrupts_recv_and_poll(Ctx) :-
+time_limit_interrupts_recv_send_and_poll(Ctx) :-
     zmq_socket(Ctx, pull, Pull),
     catch(call_with_time_limit(0.1, zmq_recv(Pull, _, infinite)), E1, true),
     assertion(E1 == time_limit_exceeded),
     catch(call_with_time_limit(0.1, zmq_poll([Pull], infinite, _)), E2, true),
-    assertion(E2 == time_limit_exceeded).
+    assertion(E2 == time_limit_exceeded),
+    % a dealer without a peer blocks a send until it has one
+    zmq_socket(Ctx, dealer, Dealer),
+    catch(call_with_time_limit(0.1, zmq_send(Dealer, "anyone?")), E3, true),
+    assertion(E3 == time_limit_exceeded).
 
 		 /*******************************
 		 *        RESOURCE SAFETY       *
