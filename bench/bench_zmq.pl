@@ -91,18 +91,18 @@ prolog_round_trips(Dealer, Mode, Payload, N, Times) :-
     length(Times, N),
     maplist(prolog_round_trip(Dealer, Mode, Payload), Times).
 
-prolog_round_trip(Dealer, text, Text, Us) :-
+prolog_round_trip(Dealer, Mode, Payload, Us) :-
     get_time(T0),
+    round_trip(Mode, Dealer, Payload),
+    get_time(T1),
+    Us is (T1 - T0) * 1.0e6.
+
+round_trip(text, Dealer, Text) :-
     zmq_send(Dealer, Text),
-    zmq_recv(Dealer, _, infinite),
-    get_time(T1),
-    Us is (T1 - T0) * 1.0e6.
-prolog_round_trip(Dealer, json, Frame, Us) :-
-    get_time(T0),
+    zmq_recv(Dealer, _, infinite).
+round_trip(json, Dealer, Frame) :-
     zmq_send_json(Dealer, Frame),
-    zmq_recv_json(Dealer, _, infinite),
-    get_time(T1),
-    Us is (T1 - T0) * 1.0e6.
+    zmq_recv_json(Dealer, _, infinite).
 
 pyzmq_round_trips(Endpoint, Text, Mode, N, Times) :-
     python(Python),

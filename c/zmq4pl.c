@@ -1578,6 +1578,22 @@ jp_number(jparser *jp, term_t t)
 
 static int jp_value(jparser *jp, term_t t, int depth);
 
+typedef enum
+{ JP_ERROR,                     /* raised */
+  JP_MORE,                      /* ',': another member or element */
+  JP_CLOSED                     /* the closing bracket */
+} jp_sep;
+
+/* What follows a member of an object or an element of an array */
+static jp_sep
+jp_next(jparser *jp, char close, const char *what)
+{ jp_ws(jp);
+  if ( jp->p < jp->end && (*jp->p == ',' || *jp->p == close) )
+    return *jp->p++ == ',' ? JP_MORE : JP_CLOSED;
+  json_syntax_error(jp->p >= jp->end ? "unexpected_end_of_file" : what);
+  return JP_ERROR;
+}
+
 static int
 jp_object(jparser *jp, term_t t, int depth)
 { size_t  n = 0, size = 16;
@@ -1634,22 +1650,17 @@ jp_object(jparser *jp, term_t t, int depth)
     jp->p++;
     if ( !jp_value(jp, v, depth+1) )
       break;
-    jp_ws(jp);
-    if ( jp->p < jp->end && *jp->p == ',' )
-    { jp->p++;
+    int next = jp_next(jp, '}', "illegal_object");
+    if ( next == JP_MORE )
       continue;
-    }
-    if ( jp->p < jp->end && *jp->p == '}' )
-    { jp->p++;
-      values = PL_new_term_refs((int)n);
+    if ( next == JP_CLOSED )
+    { values = PL_new_term_refs((int)n);
       rc = TRUE;
       for(size_t i = 0; rc && i < n; i++)
 	rc = PL_put_term(values+i, vals[i]);
       /* PL_put_dict() may raise duplicate_key and yet say TRUE */
       rc = rc && PL_put_dict(t, 0, n, keys, values) && !PL_exception(0);
-      break;
     }
-    rc = json_syntax_error(jp->p >= jp->end ? "unexpected_end_of_file" : "illegal_object");
     break;
   }
 
@@ -1681,16 +1692,11 @@ jp_array(jparser *jp, term_t t, int depth)
 	 !PL_unify_list(tail, head, tail) ||
 	 !PL_unify(head, v) )
       return FALSE;
-    jp_ws(jp);
-    if ( jp->p < jp->end && *jp->p == ',' )
-    { jp->p++;
-      continue;
-    }
-    if ( jp->p < jp->end && *jp->p == ']' )
-    { jp->p++;
+    int next = jp_next(jp, ']', "illegal_array");
+    if ( next == JP_CLOSED )
       return PL_unify_nil(tail) && PL_put_term(t, list);
-    }
-    return json_syntax_error(jp->p >= jp->end ? "unexpected_end_of_file" : "illegal_array");
+    if ( next == JP_ERROR )
+      return FALSE;
   }
 }
 
