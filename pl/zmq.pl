@@ -30,8 +30,8 @@
 
 This module binds the real libzmq (4.3) through the foreign library
 `c/zmq4pl.c`, built by `make setup` into `build/lib/zmq4pl.so`. It is how a
-cpop team talks to the simulator (`docs/protocol.md`): the controller thread
-of `agent.pl` connects a `dealer` socket to the simulator's `router`,
+cpop team talks to the simulator (`docs/protocol.md`): a team's controller
+thread connects a `dealer` socket to the simulator's `router`,
 reads frames with zmq_recv_json/3 and answers with zmq_send_json/2, and
 uses zmq_poll/3 when it waits on more than one socket. ZeroMQ reconnects by
 itself, so a restarted simulator is found again (see the `reconnect_ivl`
@@ -48,6 +48,11 @@ Frames are text: a string, atom or code list is sent as UTF-8, and a frame
 received that is valid UTF-8 is returned as a string. Other bytes (the
 identity a `router` generates for an anonymous peer, say) are
 `bytes(ByteList)`, which can be sent back as they are.
+
+JSON messages are the terms of library(http/json) (json_read_dict/3 with
+its defaults: objects as dicts, strings as strings), read and written in C
+by zmq_recv_json/3, zmq_send_json/2, json_parse_string/2 and
+json_compact_string/2, compact and at pyzmq's speed (bench/README.md).
 
 Blocking calls (receive, send when the high-water mark is reached, poll)
 wait in slices of at most 25 ms and handle signals in between, so
