@@ -146,7 +146,10 @@ req_rep(T, Ctx) :-
     assertion(Q-A == "question"-"answer"),
     zmq_send(Req, "again"),
     catch(zmq_send(Req, "out of turn"), E, true),
-    assertion(subsumes_term(error(zmq_error(send, _, Req), _), E)).
+    assertion(E = error(zmq_error(send, 'Operation cannot be accomplished in current state', Req), _)),
+    zmq_socket(Ctx, req, Fresh),
+    catch(zmq_recv(Fresh, _, 0), E3, true),
+    assertion(E3 = error(zmq_error(recv, 'Operation cannot be accomplished in current state', Fresh), _)).
 
 test(push_pull, [forall(member(T, [inproc, tcp]))]) :-
     with_zmq_context(push_pull(T)).
@@ -220,6 +223,40 @@ dealer_router_envelopes(T, Ctx) :-
     recv_now(Anonymous, You),
     assertion(You == "you").
 
+test(xpub_sees_subscriptions, [forall(member(T, [inproc, tcp]))]) :-
+    with_zmq_context(xpub_sees_subscriptions(T)).
+
+xpub_sees_subscriptions(T, Ctx) :-
+    socket_pair(Ctx, T, xpub, sub, XPub, Sub),
+    zmq_setsockopt(Sub, subscribe, "frame"),
+    recv_now(XPub, Subscription),
+    % libzmq's subscription message: byte 1, then the prefix
+    assertion(Subscription == "\u0001frame"),
+    zmq_send(XPub, "frame 1"),
+    recv_now(Sub, M),
+    assertion(M == "frame 1").
+
+test(unbind_and_disconnect) :-
+    with_zmq_context(unbind_and_disconnect).
+
+unbind_and_disconnect(Ctx) :-
+    zmq_socket(Ctx, pull, Pull),
+    zmq_bind(Pull, 'tcp://127.0.0.1:*', Endpoint),
+    zmq_unbind(Pull, Endpoint),
+    catch(zmq_unbind(Pull, Endpoint), E, true),
+    assertion(E = error(zmq_error(unbind, 'No such file or directory', Endpoint), _)),
+    % (the port itself is released by libzmq's I/O thread, later)
+    zmq_bind(Pull, 'tcp://127.0.0.1:*', Endpoint2),
+    zmq_socket(Ctx, push, Push),
+    zmq_setsockopt(Push, sndtimeo, 50),
+    zmq_connect(Push, Endpoint2),
+    assertion(zmq_send(Push, "while connected")),
+    recv_now(Pull, M),
+    assertion(M == "while connected"),
+    zmq_disconnect(Push, Endpoint2),
+    % no peer left: the send times out
+    assertion(\+ zmq_send(Push, "after disconnect")).
+
 test(more_flag_and_rcvmore, [forall(member(T, [inproc, tcp]))]) :-
     with_zmq_context(more_flag_and_rcvmore(T)).
 
@@ -249,6 +286,9 @@ test(poll, [forall(member(T, [inproc, tcp]))]) :-
 poll(T, Ctx) :-
     socket_pair(Ctx, T, pair, pair, A, B),
     socket_pair(Ctx, T, pair, pair, C, D),
+    % a bound tcp pair can send once its peer has connected: wait for that
+    zmq_send(B, "hello"),
+    recv_now(A, _),
     zmq_send(C, "for D"),
     zmq_poll([B, D], 5000, Ready),
     assertion(Ready == [D]),
