@@ -15,6 +15,9 @@
     Frames are text: Prolog text is sent as UTF-8 and a received frame that
     is valid UTF-8 becomes a string.  Anything else (a ROUTER's generated
     identity, say) is bytes(ByteList), which sends back the same bytes.
+
+    JSON messages are parsed and written here too, straight from and to the
+    message buffer, as the terms json_read_dict/3 makes (see its section).
 */
 
 #define _GNU_SOURCE             /* newlocale(), uselocale() */
