@@ -9,9 +9,11 @@ import os
 import signal
 import sys
 
+# Only light imports here: `team` starts as a subprocess of `serve` and
+# should join quickly; physics, server and rendering load when needed.
 from . import field as fira
-from .server import MODES, TEAM_CHOICES, Server, ServerConfig, write_result
-from .teams import POLICIES
+from .protocol import MODES
+from .teams import POLICIES, TEAM_CHOICES
 
 DESCRIPTION = """cpop's robot-soccer simulator (FIRA MiroSot field, pymunk physics,
 JSON over ZeroMQ; the protocol is docs/protocol.md)."""
@@ -128,6 +130,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _serve(args: argparse.Namespace) -> int:
+    from .server import Server, ServerConfig, write_result
+
     config = ServerConfig(
         host=args.host, port=args.port, mode=args.mode, league=args.league, seed=args.seed,
         duration_s=args.duration, frame_timeout_s=args.frame_timeout,

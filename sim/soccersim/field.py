@@ -99,15 +99,11 @@ MIDDLE = Field(
     ball_radius_m=BALL_RADIUS_M, max_wheel_speed_mps=MAX_WHEEL_SPEED_MPS,
     robots_per_team=5, dt_s=FRAME_DT_S,
 )
-SMALL = Field(
-    league="small", length_m=1.5, width_m=1.3,
-    goal_width_m=0.4, goal_depth_m=0.10,
+# The small league differs from the middle league only in these.
+SMALL = replace(
+    MIDDLE, league="small", length_m=1.5, width_m=1.3, goal_depth_m=0.10,
     penalty_area_depth_m=0.15, penalty_area_width_m=0.7,
-    goal_area_depth_m=0.15, goal_area_width_m=0.5,
-    center_circle_radius_m=0.2, corner_m=0.07,
-    robot_size_m=ROBOT_SIZE_M, wheel_track_m=WHEEL_TRACK_M,
-    ball_radius_m=BALL_RADIUS_M, max_wheel_speed_mps=MAX_WHEEL_SPEED_MPS,
-    robots_per_team=3, dt_s=FRAME_DT_S,
+    center_circle_radius_m=0.2, robots_per_team=3,
 )
 LEAGUES = {"middle": MIDDLE, "small": SMALL}
 SIDES = ("blue", "yellow")

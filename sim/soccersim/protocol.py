@@ -21,6 +21,7 @@ MAX_NAME_CHARS = 64
 ERROR_CODES = ("bad_json", "bad_schema", "too_large", "bad_speed", "unknown_robot",
                "not_your_robot", "side_taken", "not_registered")
 TEAM_MESSAGES = ("hello", "command", "field", "bye")
+MODES = ("lockstep", "realtime")
 
 
 class ProtocolError(Exception):

@@ -24,15 +24,13 @@ import zmq
 
 from . import field as fira
 from .match import Match
-from .protocol import ProtocolError, decode, encode, parse_command, parse_hello
-from .teams import POLICIES
+from .protocol import MODES, ProtocolError, decode, encode, parse_command, parse_hello
+from .teams import POLICIES, TEAM_CHOICES
 
 log = logging.getLogger(__name__)
 
-TEAM_CHOICES = ("external", "none", *POLICIES)
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
-MODES = ("lockstep", "realtime")
 
 
 @dataclass

@@ -67,6 +67,9 @@ def chase(frame: dict[str, Any], side: str, field: Field) -> Wheels:
 
 
 POLICIES: dict[str, Policy] = {"idle": idle, "chase": chase}
+# Who may play a side in `serve`: a team that connects (waited for at the
+# start), nobody (not waited for), or a built-in team.
+TEAM_CHOICES = ("external", "none", *POLICIES)
 
 
 def command_message(seq: int, wheels: Wheels) -> dict[str, Any]:
