@@ -98,6 +98,7 @@ class Team:
     lagging: bool = False
     newest_seq: int = -1
     wants_field: bool = True
+    heard_s: float = 0.0        # sim time of its last valid message
 
 
 class Server:
@@ -250,9 +251,16 @@ class Server:
                                               f"send bye first")
         holder = self.teams.get(hello.side)
         if holder is not None and holder.identity != identity:
-            raise ProtocolError("side_taken", f"{hello.side} is already played by "
-                                              f"{holder.name!r}")
-        team = Team(hello.side, identity, hello.name)
+            # A team that died without a bye must not hold its side for
+            # ever: once it is not waited for, or silent for the time after
+            # which its robots stop, a new connection may take the side.
+            if not (holder.lagging
+                    or self.match.t_s - holder.heard_s >= fira.SILENCE_STOP_S - 1e-9):
+                raise ProtocolError("side_taken", f"{hello.side} is already played by "
+                                                  f"{holder.name!r}")
+            log.info("%s (%s) is silent: %s takes the side over", hello.side, holder.name,
+                     hello.name)
+        team = Team(hello.side, identity, hello.name, heard_s=self.match.t_s)
         self.teams[hello.side] = team
         stats = self.stats[hello.side]
         stats.name = hello.name
@@ -280,6 +288,7 @@ class Server:
             stats.late_commands += 1
         team.newest_seq = command.seq
         team.lagging = False
+        team.heard_s = self.match.t_s
         self.match.set_wheels(team.side, command.wheels)
 
     def _bye(self, identity: bytes) -> None:

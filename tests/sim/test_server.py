@@ -299,3 +299,19 @@ def test_realtime_steps_with_the_newest_command(serve, client):
     assert elapsed_s > 0.9                      # paced by the wall clock
     assert frames[-1]["robots"][0]["vx"] == pytest.approx(0.7, rel=0.05)
     assert served.server.stats["blue"].stale_commands > 20
+
+
+def test_a_crashed_team_can_be_replaced(serve, client):
+    served = serve(duration_s=30.0, frame_timeout_s=0.05)
+    yellow = client(served.team_endpoint)
+    yellow.hello("yellow")
+    dead = client(served.team_endpoint)
+    dead.hello("blue", "crashed")
+    frame = dead.recv_type("frame")
+    dead.command(frame["seq"], [(0, 0.5, 0.5)])
+    dead.close()                              # gone, without a bye
+    play_frames(yellow, 40)                   # more than 0.5 s of sim time
+    fresh = client(served.team_endpoint)
+    assert fresh.hello("blue", "restarted")["side"] == "blue"
+    assert served.server.stats["blue"].name == "restarted"
+    assert served.server.stats["blue"].joins == 2
