@@ -320,8 +320,17 @@ class Server:
             self.pub.send(with_field)
         else:
             self.pub.send(payload)
-        for sink in self.sinks:
-            sink.frame(self.match, text)
+        for sink in list(self.sinks):
+            try:
+                sink.frame(self.match, text)
+            except Exception:
+                # A full disk or a lost window must not stop the match.
+                log.exception("dropping the frame sink %s", type(sink).__name__)
+                self.sinks.remove(sink)
+                try:
+                    sink.close()
+                except Exception:
+                    log.exception("closing the dropped sink failed too")
 
     # ------------------------------------------------------------ running
 

@@ -315,3 +315,30 @@ def test_a_crashed_team_can_be_replaced(serve, client):
     assert fresh.hello("blue", "restarted")["side"] == "blue"
     assert served.server.stats["blue"].name == "restarted"
     assert served.server.stats["blue"].joins == 2
+
+
+class BrokenSink:
+    """A frame sink that fails on its fifth frame, like a log on a full disk."""
+
+    def __init__(self) -> None:
+        self.frames = 0
+        self.closed = False
+
+    def frame(self, match, text) -> None:
+        self.frames += 1
+        if self.frames == 5:
+            raise OSError("No space left on device")
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_a_failing_sink_is_dropped_and_the_match_goes_on(serve, client):
+    sink = BrokenSink()
+    served = serve(duration_s=1.0, blue="none")
+    served.server.sinks.append(sink)
+    team = client(served.team_endpoint)
+    team.hello("yellow")
+    frames = play_frames(team, 100)
+    assert frames[-1]["play_mode"] == "end" and frames[-1]["seq"] == 60
+    assert sink.frames == 5 and sink.closed
