@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -97,11 +98,12 @@ while True:
 """
 
 
-def zmq_round_trips_per_s(payload_bytes: int, rounds: int = 3000) -> float:
+def zmq_round_trips_per_s(payload_bytes: int, transport: str, rounds: int = 3000) -> float:
     context = zmq.Context.instance()
     router = context.socket(zmq.ROUTER)
     router.setsockopt(zmq.LINGER, 0)
-    router.bind("tcp://127.0.0.1:*")
+    ipc_dir = tempfile.mkdtemp(prefix="bench-sim-")
+    router.bind("tcp://127.0.0.1:*" if transport == "tcp" else f"ipc://{ipc_dir}/echo")
     endpoint = router.getsockopt_string(zmq.LAST_ENDPOINT)
     echoes = [subprocess.Popen([sys.executable, "-c", ECHO, endpoint]) for _ in range(2)]
     try:
@@ -123,15 +125,17 @@ def zmq_round_trips_per_s(payload_bytes: int, rounds: int = 3000) -> float:
             except subprocess.TimeoutExpired:
                 echo.kill()
         router.close()
+        shutil.rmtree(ipc_dir, ignore_errors=True)
     return rounds / elapsed
 
 
-def lockstep_frames_per_s() -> float:
+def lockstep_frames_per_s(transport: str) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         result_path = Path(tmp) / "result.json"
         env = dict(os.environ, PYTHONPATH=str(ROOT / "sim"))
         subprocess.run([sys.executable, "-m", "soccersim", "serve", "--port", "0",
                         "--blue", "chase", "--yellow", "chase", "--duration", str(LOCKSTEP_S),
+                        "--builtin-transport", transport,
                         "--quiet", "--result", str(result_path)],
                        env=env, check=True, stdout=subprocess.DEVNULL, timeout=600)
         result = json.loads(result_path.read_text())
@@ -155,12 +159,13 @@ def main() -> None:
           f"  ({match_fps / 60:5.0f} x real time)")
     print(f"  Match.step + frame JSON             {match_json_fps:10.0f} frames/s"
           f"  (frame of {frame_bytes} bytes)")
-    echo = best_of(2, lambda: zmq_round_trips_per_s(frame_bytes))
-    lockstep = best_of(2, lockstep_frames_per_s)
     print("lockstep over ZeroMQ, two built-in chase teams as processes:")
-    print(f"  baseline ROUTER echo, 2 DEALERs     {echo:10.0f} round trips/s")
-    print(f"  serve --blue chase --yellow chase   {lockstep:10.0f} frames/s"
-          f"  ({lockstep / 60:5.0f} x real time)  ratio to echo {lockstep / echo:5.2f}")
+    for transport in ("tcp", "ipc"):
+        echo = best_of(2, lambda: zmq_round_trips_per_s(frame_bytes, transport))
+        lockstep = best_of(2, lambda: lockstep_frames_per_s(transport))
+        print(f"  {transport}: baseline ROUTER echo, 2 DEALERs {echo:10.0f} round trips/s")
+        print(f"  {transport}: serve --blue/--yellow chase    {lockstep:10.0f} frames/s"
+              f"  ({lockstep / 60:5.0f} x real time)  ratio to echo {lockstep / echo:5.2f}")
     print(f"  targets: >= 20000 physics steps/s, >= 3000 lockstep frames/s")
 
 

@@ -75,6 +75,10 @@ def build_parser() -> argparse.ArgumentParser:
                                 f"(default external)")
     serve.add_argument("--max-wheel-speed", type=_positive, default=None, metavar="MPS",
                        help=f"wheel-speed limit in m/s (default {fira.MAX_WHEEL_SPEED_MPS})")
+    serve.add_argument("--builtin-transport", choices=("ipc", "tcp"), default="ipc",
+                       help="how built-in teams connect: ipc, a Unix socket the server "
+                            "also binds (faster), or tcp, the team endpoint as outside "
+                            "teams do (default ipc)")
     serve.add_argument("--view", action="store_true",
                        help="show the match in a window (real time)")
     serve.add_argument("--record", metavar="FILE",
@@ -136,7 +140,7 @@ def _serve(args: argparse.Namespace) -> int:
         host=args.host, port=args.port, mode=args.mode, league=args.league, seed=args.seed,
         duration_s=args.duration, frame_timeout_s=args.frame_timeout,
         start_timeout_s=args.start_timeout, blue=args.blue, yellow=args.yellow,
-        max_wheel_speed_mps=args.max_wheel_speed)
+        max_wheel_speed_mps=args.max_wheel_speed, builtin_transport=args.builtin_transport)
     sinks = []
     if args.log:
         from .replay import FrameLog

@@ -13,8 +13,10 @@ from __future__ import annotations
 import collections
 import json
 import logging
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import asdict, dataclass, field as dataclass_field
 from pathlib import Path
@@ -31,6 +33,7 @@ log = logging.getLogger(__name__)
 
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
+BUILTIN_TRANSPORTS = ("ipc", "tcp")
 
 
 @dataclass
@@ -49,6 +52,7 @@ class ServerConfig:
     blue: str = "external"
     yellow: str = "external"
     max_wheel_speed_mps: float | None = None
+    builtin_transport: str = "ipc"    # how built-in teams connect: ipc or tcp
 
     def check(self) -> None:
         """Raise ValueError naming the first bad option."""
@@ -61,6 +65,9 @@ class ServerConfig:
         for name in ("duration_s", "frame_timeout_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be positive, not {getattr(self, name)}")
+        if self.builtin_transport not in BUILTIN_TRANSPORTS:
+            raise ValueError(f"--builtin-transport {self.builtin_transport!r}: expected one "
+                             f"of {', '.join(BUILTIN_TRANSPORTS)}")
         if self.start_timeout_s < 0:
             raise ValueError("start_timeout_s must not be negative")
         if not 0 <= self.port < 65536:
@@ -123,6 +130,7 @@ class Server:
         self.builtin: list[subprocess.Popen] = []
         self.wall_s = 0.0
         self._stopping = False
+        self._ipc_dir: str | None = None
 
     def stop(self) -> None:
         """Ask a running match (in another thread) to end after this frame."""
@@ -148,6 +156,16 @@ class Server:
         if observer_port is None:
             observer_port = self.config.port + 1 if self.config.port else 0
         self.observer_endpoint = self._bind(self.pub, host, observer_port)
+        self.builtin_endpoint = self.team_endpoint
+        wants_builtin = any(getattr(self.config, side) in POLICIES for side in fira.SIDES)
+        if wants_builtin and self.config.builtin_transport == "ipc":
+            # The built-in teams are our own children on this machine: a
+            # Unix socket in a private directory, bound by the same ROUTER,
+            # halves the round trip of loopback TCP. Same protocol, same
+            # checks; outside teams use the TCP endpoint.
+            self._ipc_dir = tempfile.mkdtemp(prefix="soccersim-")
+            self.builtin_endpoint = f"ipc://{self._ipc_dir}/teams"
+            self.router.bind(self.builtin_endpoint)
         return self.team_endpoint, self.observer_endpoint
 
     @staticmethod
@@ -161,7 +179,7 @@ class Server:
             policy = getattr(self.config, side)
             if policy in POLICIES:
                 self.builtin.append(subprocess.Popen(
-                    [sys.executable, "-m", "soccersim", "team", "--connect", self.team_endpoint,
+                    [sys.executable, "-m", "soccersim", "team", "--connect", self.builtin_endpoint,
                      "--side", side, "--policy", policy],
                     env=_child_env()))
 
@@ -183,6 +201,9 @@ class Server:
             if socket is not None:
                 socket.close()
         self.router = self.pub = None
+        if self._ipc_dir is not None:
+            shutil.rmtree(self._ipc_dir, ignore_errors=True)
+            self._ipc_dir = None
 
     # ------------------------------------------------------------ messages
 

@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -103,7 +104,8 @@ def test_serve_and_replay_explain_every_option():
     assert serve.returncode == 0
     for option in ("--host", "--port", "--mode", "--league", "--seed", "--duration",
                    "--frame-timeout", "--start-timeout", "--blue", "--yellow", "--view",
-                   "--record", "--log", "--result", "--max-wheel-speed"):
+                   "--record", "--log", "--result", "--max-wheel-speed",
+                   "--builtin-transport"):
         assert option in serve.stdout
     replay = soccersim("replay", "--help")
     assert replay.returncode == 0
@@ -146,3 +148,17 @@ def test_a_terminated_server_writes_its_result(served_process, tmp_path):
     server.terminate()
     assert server.wait(timeout=30) == 130
     assert json.loads(result_path.read_text())["interrupted"] is True
+
+
+@pytest.mark.parametrize("transport", ["tcp", "ipc"])
+def test_builtin_teams_over_either_transport(served_process, tmp_path, transport):
+    result_path = tmp_path / "result.json"
+    sockets_before = set(Path(tempfile.gettempdir()).glob("soccersim-*"))
+    server = served_process("--port", "0", "--blue", "idle", "--yellow", "chase",
+                            "--duration", "1", "--builtin-transport", transport,
+                            "--result", str(result_path))
+    assert server.wait(timeout=60) == 0
+    result = json.loads(result_path.read_text())
+    assert [result["teams"][side]["commands"] for side in ("blue", "yellow")] == [60, 60]
+    # the private socket directory is gone with the server
+    assert set(Path(tempfile.gettempdir()).glob("soccersim-*")) == sockets_before
