@@ -13,6 +13,7 @@ from __future__ import annotations
 import collections
 import json
 import logging
+import os
 import shutil
 import subprocess
 import sys
@@ -130,6 +131,7 @@ class Server:
         self.builtin: list[subprocess.Popen] = []
         self.wall_s = 0.0
         self._stopping = False
+        self._started = False           # frame 0 has gone out
         self._ipc_dir: str | None = None
 
     def stop(self) -> None:
@@ -289,7 +291,7 @@ class Server:
         log.info("%s joined as %s at t=%.3f s", hello.name, hello.side, self.match.t_s)
         self._send(identity, {"type": "welcome", "side": hello.side, "mode": self.config.mode,
                               "field": self.field.to_json()})
-        if self.match.seq > 0 or self.config.mode == "realtime":
+        if self._started:
             self._send_frame(team, self.match.frame_json(with_field=True).encode())
 
     def _command(self, identity: bytes, message: dict[str, Any]) -> None:
@@ -371,6 +373,7 @@ class Server:
     def run(self) -> dict[str, Any]:
         """Play the match to its end; return the result."""
         self.wait_for_teams()
+        self._started = True
         start = time.monotonic()
         if self.config.mode == "lockstep":
             self._run_lockstep()
@@ -445,7 +448,7 @@ class Server:
 
 
 def _child_env() -> dict[str, str]:
-    import os
+    """The environment of a built-in team: this package importable."""
     env = dict(os.environ)
     package_dir = str(Path(__file__).resolve().parent.parent)
     env["PYTHONPATH"] = package_dir + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
