@@ -60,6 +60,16 @@ class World:
         self.substeps_taken = 0
         self.n_robots = 2 * field.robots_per_team
         self.nan_recoveries = 0
+        self._speed_mps = np.zeros(self.n_robots)
+        self._omega_rps = np.zeros(self.n_robots)
+        self.state = np.zeros((self.n_robots + 1, 6))
+        self._good_state = self.state.copy()
+        self._build_space()
+        self._read_state()
+
+    # ------------------------------------------------------------ building
+
+    def _build_space(self) -> None:
         space = pymunk.Space()
         space.iterations = 10
         space.collision_slop = 0.0005
@@ -74,13 +84,6 @@ class World:
         self._velocities = np.zeros((n_bodies, 3))
         self._write = batch.Buffer()
         self._write.set_float_buf(self._velocities)
-        self._speed_mps = np.zeros(self.n_robots)
-        self._omega_rps = np.zeros(self.n_robots)
-        self.state = np.zeros((self.n_robots + 1, 6))
-        self._good_state = self.state.copy()
-        self._read_state()
-
-    # ------------------------------------------------------------ building
 
     def _add_walls(self) -> None:
         f = self.field
@@ -219,6 +222,8 @@ class World:
         state = self.state
         f = self.field
         ball_speed = math.hypot(state[n, 3], state[n, 4])
+        if not ball_speed < MAX_BALL_SPEED_MPS:      # also NaN: be careful
+            ball_speed = MAX_BALL_SPEED_MPS
         substeps = min(MAX_SUBSTEPS, max(MIN_SUBSTEPS, math.ceil(
             (ball_speed + 2.0 * f.max_wheel_speed_mps) * f.dt_s / f.ball_radius_m)))
         vel = self._velocities
@@ -252,19 +257,16 @@ class World:
         self.state[:] = now[:self.n_robots + 1]
 
     def _recover(self) -> None:
-        # A NaN must never reach a frame: go back to the last good poses, at rest.
+        # A NaN must never reach a frame. It also poisons what pymunk keeps
+        # between steps (joint and contact impulses), so the space is built
+        # anew, with every body at its last good pose, at rest; the wheel
+        # commands stay.
         self.nan_recoveries += 1
-        log.error("physics produced a non-finite state; restoring the last good frame "
+        log.error("physics produced a non-finite state; rebuilt at the last good frame "
                   "(%d recoveries so far)", self.nan_recoveries)
         good = self._good_state
+        self._build_space()
         for i, body in enumerate((*self.robots, self.ball)):
             body.position = (good[i, 0], good[i, 1])
             body.angle = good[i, 2]
-            body.velocity = (0.0, 0.0)
-            body.angular_velocity = 0.0
-        for control in self.controls:
-            control.velocity = (0.0, 0.0)
-            control.angular_velocity = 0.0
-        good[:, 3:6] = 0.0
-        self.state[:] = good
-        self._dirty = True
+        self._read_state()

@@ -199,3 +199,31 @@ def test_a_ball_at_top_speed_never_leaves_the_field():
             bx, by = world.state[world.n_robots, 0:2]
             assert inside_field(MIDDLE, bx, by, margin_m), (k, step, bx, by)
     assert world.nan_recoveries == 0
+
+
+def test_a_non_finite_state_never_reaches_a_frame():
+    import json
+
+    from soccersim.match import Match
+
+    match = Match(MIDDLE, match_s=60.0)
+    for _ in range(10):
+        match.step()
+    before = match.world.state.copy()
+    match.world.ball.velocity = (float("nan"), 0.0)      # as a solver blow-up would
+    match.world.sync()
+    match.step()
+    assert match.world.nan_recoveries == 1
+    assert np.isfinite(match.world.state).all()
+    # back at the last good poses, at rest
+    assert np.array_equal(match.world.state[:, 0:3], before[:, 0:3])
+    assert not match.world.state[:, 3:6].any()
+
+    def no_constants(name):
+        raise AssertionError(f"{name} in a frame")
+
+    frame = json.loads(match.frame_json(), parse_constant=no_constants)
+    assert frame["ball"]["vx"] == 0.0
+    for _ in range(30):                                    # and play goes on
+        match.step()
+    assert match.world.nan_recoveries == 1
