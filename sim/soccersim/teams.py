@@ -19,7 +19,6 @@ from typing import Any, Callable
 import zmq
 
 from .field import PROTOCOL_VERSION, Field
-from .protocol import MAX_MESSAGE_BYTES
 
 log = logging.getLogger(__name__)
 
@@ -94,37 +93,48 @@ class TeamClient:
 
     def run(self, welcome_timeout_s: float = 10.0, frame_timeout_s: float = 30.0) -> int:
         """Play; return the number of frames answered. Ends on the `end` frame,
-        or when the simulator has said nothing for frame_timeout_s."""
+        on `side_taken`, or when the simulator has said nothing for
+        frame_timeout_s."""
         socket = self.context.socket(zmq.DEALER)
         socket.setsockopt(zmq.LINGER, 200)
-        socket.setsockopt(zmq.MAXMSGSIZE, 4 * MAX_MESSAGE_BYTES)
         socket.connect(self.endpoint)
         poller = zmq.Poller()
         poller.register(socket, zmq.POLLIN)
         try:
             socket.send(json.dumps({"type": "hello", "side": self.side, "name": self.name,
                                     "protocol": PROTOCOL_VERSION}).encode())
-            timeout_s = welcome_timeout_s
             while True:
+                timeout_s = welcome_timeout_s if self.field is None else frame_timeout_s
                 if not poller.poll(int(timeout_s * 1000)):
                     log.warning("%s %s: the simulator is silent, leaving", self.side, self.name)
                     break
-                message = json.loads(socket.recv())
-                kind = message.get("type")
-                if kind == "welcome":
-                    self.field = Field(**message["field"])
-                    timeout_s = frame_timeout_s
-                elif kind == "error":
-                    log.warning("%s %s: simulator says %s", self.side, self.name, message)
-                    self.errors.append(message)
-                    if message.get("code") == "side_taken":
-                        break
-                elif kind == "frame" and self.field is not None:
-                    if message["play_mode"] == "end":
-                        break
-                    wheels = self.policy(message, self.side, self.field)
-                    socket.send(json.dumps(command_message(message["seq"], wheels)).encode())
-                    self.frames += 1
+                # Read all that is queued and answer only the newest frame:
+                # in real time a slow team would otherwise fall ever behind.
+                frame = None
+                while socket.getsockopt(zmq.EVENTS) & zmq.POLLIN:
+                    message = json.loads(socket.recv())
+                    if message.get("type") == "frame":
+                        frame = message
+                    elif not self._note(message):
+                        return self.frames
+                if frame is None or self.field is None:
+                    continue
+                if frame["play_mode"] == "end":
+                    break
+                wheels = self.policy(frame, self.side, self.field)
+                socket.send(json.dumps(command_message(frame["seq"], wheels)).encode())
+                self.frames += 1
         finally:
             socket.close()
         return self.frames
+
+    def _note(self, message: dict[str, Any]) -> bool:
+        """Take in a message that is not a frame; False means leave."""
+        kind = message.get("type")
+        if kind == "welcome":
+            self.field = Field(**message["field"])
+        elif kind == "error":
+            log.warning("%s %s: simulator says %s", self.side, self.name, message)
+            self.errors.append(message)
+            return message.get("code") != "side_taken"
+        return True
