@@ -265,6 +265,11 @@ class Server:
                 self._bye(identity)
         except ProtocolError as error:
             self._reject(identity, error)
+        except Exception as error:
+            # A message that trips a bug here must still not stop the match.
+            log.exception("internal error on a message from %r", identity)
+            self._reject(identity, ProtocolError(
+                "bad_schema", f"the simulator could not handle this message ({error!r})"))
 
     def _hello(self, identity: bytes, message: dict[str, Any]) -> None:
         hello = parse_hello(message)

@@ -342,3 +342,26 @@ def test_a_failing_sink_is_dropped_and_the_match_goes_on(serve, client):
     frames = play_frames(team, 100)
     assert frames[-1]["play_mode"] == "end" and frames[-1]["seq"] == 60
     assert sink.frames == 5 and sink.closed
+
+
+def test_a_message_that_trips_a_bug_is_answered_and_the_match_goes_on(serve, client):
+    served = serve(duration_s=30.0, frame_timeout_s=0.05)
+    match = served.server.match
+    real_set_wheels = match.set_wheels
+
+    def set_wheels(side, wheels):
+        if side == "blue":
+            raise KeyError("a bug")
+        real_set_wheels(side, wheels)
+
+    match.set_wheels = set_wheels
+    yellow = client(served.team_endpoint)
+    yellow.hello("yellow")
+    blue = client(served.team_endpoint)
+    blue.hello("blue")
+    frame = blue.recv_type("frame")
+    blue.command(frame["seq"], [(0, 1.0, 1.0)])
+    error = blue.recv_type("error")
+    assert error["code"] == "bad_schema" and "could not handle" in error["reason"]
+    frames = play_frames(yellow, 30)
+    assert frames[-1]["seq"] == frames[0]["seq"] + 29
