@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from PIL import Image
 
-from conftest import SIM_DIR
+SIM_DIR = Path(__file__).resolve().parents[2] / "sim"
 
 ENV = dict(os.environ, PYTHONPATH=str(SIM_DIR), SDL_VIDEODRIVER="dummy")
 
