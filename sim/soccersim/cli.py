@@ -34,6 +34,7 @@ def _non_negative(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The parser of `serve`, `replay` and `team`, with a help for every option."""
     parser = argparse.ArgumentParser(prog="soccersim", description=DESCRIPTION)
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -118,6 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run a command; the exit status: 0, 2 for a bad option, 130 if stopped."""
     args = build_parser().parse_args(argv)
     level = logging.WARNING if getattr(args, "quiet", False) else logging.INFO
     logging.basicConfig(level=level, format="soccersim %(levelname)s %(name)s: %(message)s",

@@ -83,6 +83,7 @@ class SoccerEnv(gymnasium.Env):
 
     def reset(self, *, seed: int | None = None,
               options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        """A new match at its kick-off; its formation jitter comes from the seed."""
         super().reset(seed=seed)
         # No half time inside an episode: the match is longer than two of them.
         self.match = Match(self.field, match_s=2.0 * self.episode_s + 1.0,
@@ -91,6 +92,7 @@ class SoccerEnv(gymnasium.Env):
         return self._observation(), self._info()
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One frame (1/60 s) with the action's wheel speeds; ValueError if bad."""
         if self.match is None:
             raise RuntimeError("call reset() before step()")
         action = np.asarray(action, dtype=np.float64).reshape(-1)
@@ -141,6 +143,7 @@ class SoccerEnv(gymnasium.Env):
                 "play_mode": referee.play_mode}
 
     def render(self) -> np.ndarray | None:
+        """The field as an RGB array with render_mode "rgb_array", else None."""
         if self.render_mode != "rgb_array" or self.match is None:
             return None
         if self._renderer is None:

@@ -43,12 +43,16 @@ class ProtocolError(Exception):
 
 @dataclass(frozen=True)
 class Hello:
+    """A checked `hello`: the side claimed and the team's name."""
+
     side: str
     name: str
 
 
 @dataclass(frozen=True)
 class Command:
+    """A checked `command`: the frame answered and (id, left, right) speeds."""
+
     seq: int
     wheels: tuple[tuple[int, float, float], ...]
 

@@ -40,6 +40,7 @@ PLAY_MODES = ("kickoff", "play", "free_ball", "half_time", "end")
 
 
 def other_side(side: str) -> str:
+    """The opponent of a side."""
     return "yellow" if side == "blue" else "blue"
 
 

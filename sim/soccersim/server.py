@@ -100,6 +100,8 @@ class TeamStats:
 
 @dataclass
 class Team:
+    """A connection that holds a side, and where it is in the frame sequence."""
+
     side: str
     identity: bytes
     name: str
