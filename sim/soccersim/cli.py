@@ -84,7 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help="show the match in a window (real time)")
     serve.add_argument("--record", metavar="FILE",
                        help="render the match headless to an animated GIF (FILE.gif) or to "
-                            "PNG frames (FILE.png becomes FILE-000000.png, ...)")
+                            "PNG frames (FILE.png becomes FILE-000000.png, ...). A GIF is "
+                            "assembled in memory, some 0.4 MB a picture: for a whole "
+                            "10-minute match use PNG frames or a low --record-fps")
     serve.add_argument("--record-fps", type=_positive, default=10.0, metavar="FPS",
                        help="frames per second of sim time in --record (default 10)")
     serve.add_argument("--log", metavar="FILE.jsonl",
