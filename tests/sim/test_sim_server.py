@@ -28,6 +28,15 @@ def play_frames(team, count, policy=idle, side="yellow"):
     return frames
 
 
+def join_both(served, client, yellow_name="test", blue_name="test"):
+    """Yellow and blue join, in that order; return their clients."""
+    yellow = client(served.team_endpoint)
+    yellow.hello("yellow", yellow_name)
+    blue = client(served.team_endpoint)
+    blue.hello("blue", blue_name)
+    return yellow, blue
+
+
 def test_welcome_then_frames_with_the_field_once(serve, client):
     served = serve(duration_s=2.0, blue="none")
     team = client(served.team_endpoint)
@@ -154,10 +163,7 @@ BAD_INPUTS = [
 def test_bad_input_is_rejected_while_the_match_goes_on(serve, client, raw, code):
     # blue (the bad client) answers no frame: not waited for after 50 ms
     served = serve(duration_s=30.0, frame_timeout_s=0.05)
-    good = client(served.team_endpoint)
-    good.hello("yellow", "good")
-    bad = client(served.team_endpoint)
-    bad.hello("blue", "bad")
+    good, bad = join_both(served, client, "good", "bad")
     before = play_frames(good, 3)
     bad.socket.send(raw)
     error = bad.recv_type("error")
@@ -178,10 +184,7 @@ def test_bad_input_is_rejected_while_the_match_goes_on(serve, client, raw, code)
 
 def test_every_bad_input_in_one_match_one_by_one(serve, client):
     served = serve(duration_s=60.0, frame_timeout_s=0.05)
-    good = client(served.team_endpoint)
-    good.hello("yellow", "good")
-    bad = client(served.team_endpoint)
-    bad.hello("blue", "bad")
+    good, bad = join_both(served, client, "good", "bad")
     seq = play_frames(good, 1)[-1]["seq"]
     for raw, code in BAD_INPUTS:
         bad.socket.send(raw)
@@ -266,10 +269,7 @@ def test_a_team_joins_late_leaves_and_rejoins(serve, client):
 
 def test_a_silent_team_is_not_waited_for_and_its_robots_stop(serve, client):
     served = serve(duration_s=30.0, frame_timeout_s=0.05)
-    yellow = client(served.team_endpoint)
-    yellow.hello("yellow")
-    blue = client(served.team_endpoint)
-    blue.hello("blue")
+    yellow, blue = join_both(served, client)
     frame = blue.recv_type("frame")
     blue.command(frame["seq"], [(0, 1.0, 1.0)])
     # blue says nothing more; yellow keeps answering
@@ -355,10 +355,7 @@ def test_a_message_that_trips_a_bug_is_answered_and_the_match_goes_on(serve, cli
         real_set_wheels(side, wheels)
 
     match.set_wheels = set_wheels
-    yellow = client(served.team_endpoint)
-    yellow.hello("yellow")
-    blue = client(served.team_endpoint)
-    blue.hello("blue")
+    yellow, blue = join_both(served, client)
     frame = blue.recv_type("frame")
     blue.command(frame["seq"], [(0, 1.0, 1.0)])
     error = blue.recv_type("error")
