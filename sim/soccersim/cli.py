@@ -9,9 +9,11 @@ import os
 import signal
 import sys
 
+# Only light imports here: `team` starts as a subprocess of `serve` and
+# should join quickly; physics, server and rendering load when needed.
 from . import field as fira
-from .server import MODES, TEAM_CHOICES, Server, ServerConfig, write_result
-from .teams import POLICIES
+from .protocol import MODES
+from .teams import POLICIES, TEAM_CHOICES
 
 DESCRIPTION = """cpop's robot-soccer simulator (FIRA MiroSot field, pymunk physics,
 JSON over ZeroMQ; the protocol is docs/protocol.md)."""
@@ -32,6 +34,7 @@ def _non_negative(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The parser of `serve`, `replay` and `team`, with a help for every option."""
     parser = argparse.ArgumentParser(prog="soccersim", description=DESCRIPTION)
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -73,11 +76,17 @@ def build_parser() -> argparse.ArgumentParser:
                                 f"(default external)")
     serve.add_argument("--max-wheel-speed", type=_positive, default=None, metavar="MPS",
                        help=f"wheel-speed limit in m/s (default {fira.MAX_WHEEL_SPEED_MPS})")
+    serve.add_argument("--builtin-transport", choices=("ipc", "tcp"), default="ipc",
+                       help="how built-in teams connect: ipc, a Unix socket the server "
+                            "also binds (faster), or tcp, the team endpoint as outside "
+                            "teams do (default ipc)")
     serve.add_argument("--view", action="store_true",
                        help="show the match in a window (real time)")
     serve.add_argument("--record", metavar="FILE",
                        help="render the match headless to an animated GIF (FILE.gif) or to "
-                            "PNG frames (FILE.png becomes FILE-000000.png, ...)")
+                            "PNG frames (FILE.png becomes FILE-000000.png, ...). A GIF is "
+                            "assembled in memory, some 0.4 MB a picture: for a whole "
+                            "10-minute match use PNG frames or a low --record-fps")
     serve.add_argument("--record-fps", type=_positive, default=10.0, metavar="FPS",
                        help="frames per second of sim time in --record (default 10)")
     serve.add_argument("--log", metavar="FILE.jsonl",
@@ -112,6 +121,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run a command; the exit status: 0, 2 for a bad option, 130 if stopped."""
     args = build_parser().parse_args(argv)
     level = logging.WARNING if getattr(args, "quiet", False) else logging.INFO
     logging.basicConfig(level=level, format="soccersim %(levelname)s %(name)s: %(message)s",
@@ -128,11 +138,13 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _serve(args: argparse.Namespace) -> int:
+    from .server import Server, ServerConfig, write_result
+
     config = ServerConfig(
         host=args.host, port=args.port, mode=args.mode, league=args.league, seed=args.seed,
         duration_s=args.duration, frame_timeout_s=args.frame_timeout,
         start_timeout_s=args.start_timeout, blue=args.blue, yellow=args.yellow,
-        max_wheel_speed_mps=args.max_wheel_speed)
+        max_wheel_speed_mps=args.max_wheel_speed, builtin_transport=args.builtin_transport)
     sinks = []
     if args.log:
         from .replay import FrameLog

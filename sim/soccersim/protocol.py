@@ -21,6 +21,7 @@ MAX_NAME_CHARS = 64
 ERROR_CODES = ("bad_json", "bad_schema", "too_large", "bad_speed", "unknown_robot",
                "not_your_robot", "side_taken", "not_registered")
 TEAM_MESSAGES = ("hello", "command", "field", "bye")
+MODES = ("lockstep", "realtime")
 
 
 class ProtocolError(Exception):
@@ -42,12 +43,16 @@ class ProtocolError(Exception):
 
 @dataclass(frozen=True)
 class Hello:
+    """A checked `hello`: the side claimed and the team's name."""
+
     side: str
     name: str
 
 
 @dataclass(frozen=True)
 class Command:
+    """A checked `command`: the frame answered and (id, left, right) speeds."""
+
     seq: int
     wheels: tuple[tuple[int, float, float], ...]
 

@@ -13,8 +13,11 @@ from __future__ import annotations
 import collections
 import json
 import logging
+import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import asdict, dataclass, field as dataclass_field
 from pathlib import Path
@@ -24,15 +27,14 @@ import zmq
 
 from . import field as fira
 from .match import Match
-from .protocol import ProtocolError, decode, encode, parse_command, parse_hello
-from .teams import POLICIES
+from .protocol import MODES, ProtocolError, decode, encode, parse_command, parse_hello
+from .teams import POLICIES, TEAM_CHOICES
 
 log = logging.getLogger(__name__)
 
-TEAM_CHOICES = ("external", "none", *POLICIES)
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
-MODES = ("lockstep", "realtime")
+BUILTIN_TRANSPORTS = ("ipc", "tcp")
 
 
 @dataclass
@@ -51,6 +53,7 @@ class ServerConfig:
     blue: str = "external"
     yellow: str = "external"
     max_wheel_speed_mps: float | None = None
+    builtin_transport: str = "ipc"    # how built-in teams connect: ipc or tcp
 
     def check(self) -> None:
         """Raise ValueError naming the first bad option."""
@@ -63,6 +66,9 @@ class ServerConfig:
         for name in ("duration_s", "frame_timeout_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be positive, not {getattr(self, name)}")
+        if self.builtin_transport not in BUILTIN_TRANSPORTS:
+            raise ValueError(f"--builtin-transport {self.builtin_transport!r}: expected one "
+                             f"of {', '.join(BUILTIN_TRANSPORTS)}")
         if self.start_timeout_s < 0:
             raise ValueError("start_timeout_s must not be negative")
         if not 0 <= self.port < 65536:
@@ -94,12 +100,15 @@ class TeamStats:
 
 @dataclass
 class Team:
+    """A connection that holds a side, and where it is in the frame sequence."""
+
     side: str
     identity: bytes
     name: str
     lagging: bool = False
     newest_seq: int = -1
     wants_field: bool = True
+    heard_s: float = 0.0        # sim time of its last valid message
 
 
 class Server:
@@ -124,6 +133,8 @@ class Server:
         self.builtin: list[subprocess.Popen] = []
         self.wall_s = 0.0
         self._stopping = False
+        self._started = False           # frame 0 has gone out
+        self._ipc_dir: str | None = None
 
     def stop(self) -> None:
         """Ask a running match (in another thread) to end after this frame."""
@@ -149,6 +160,16 @@ class Server:
         if observer_port is None:
             observer_port = self.config.port + 1 if self.config.port else 0
         self.observer_endpoint = self._bind(self.pub, host, observer_port)
+        self.builtin_endpoint = self.team_endpoint
+        wants_builtin = any(getattr(self.config, side) in POLICIES for side in fira.SIDES)
+        if wants_builtin and self.config.builtin_transport == "ipc":
+            # The built-in teams are our own children on this machine: a
+            # Unix socket in a private directory, bound by the same ROUTER,
+            # halves the round trip of loopback TCP. Same protocol, same
+            # checks; outside teams use the TCP endpoint.
+            self._ipc_dir = tempfile.mkdtemp(prefix="soccersim-")
+            self.builtin_endpoint = f"ipc://{self._ipc_dir}/teams"
+            self.router.bind(self.builtin_endpoint)
         return self.team_endpoint, self.observer_endpoint
 
     @staticmethod
@@ -162,7 +183,7 @@ class Server:
             policy = getattr(self.config, side)
             if policy in POLICIES:
                 self.builtin.append(subprocess.Popen(
-                    [sys.executable, "-m", "soccersim", "team", "--connect", self.team_endpoint,
+                    [sys.executable, "-m", "soccersim", "team", "--connect", self.builtin_endpoint,
                      "--side", side, "--policy", policy],
                     env=_child_env()))
 
@@ -184,6 +205,9 @@ class Server:
             if socket is not None:
                 socket.close()
         self.router = self.pub = None
+        if self._ipc_dir is not None:
+            shutil.rmtree(self._ipc_dir, ignore_errors=True)
+            self._ipc_dir = None
 
     # ------------------------------------------------------------ messages
 
@@ -243,6 +267,11 @@ class Server:
                 self._bye(identity)
         except ProtocolError as error:
             self._reject(identity, error)
+        except Exception as error:
+            # A message that trips a bug here must still not stop the match.
+            log.exception("internal error on a message from %r", identity)
+            self._reject(identity, ProtocolError(
+                "bad_schema", f"the simulator could not handle this message ({error!r})"))
 
     def _hello(self, identity: bytes, message: dict[str, Any]) -> None:
         hello = parse_hello(message)
@@ -252,9 +281,16 @@ class Server:
                                               f"send bye first")
         holder = self.teams.get(hello.side)
         if holder is not None and holder.identity != identity:
-            raise ProtocolError("side_taken", f"{hello.side} is already played by "
-                                              f"{holder.name!r}")
-        team = Team(hello.side, identity, hello.name)
+            # A team that died without a bye must not hold its side for
+            # ever: once it is not waited for, or silent for the time after
+            # which its robots stop, a new connection may take the side.
+            if not (holder.lagging
+                    or self.match.t_s - holder.heard_s >= fira.SILENCE_STOP_S - 1e-9):
+                raise ProtocolError("side_taken", f"{hello.side} is already played by "
+                                                  f"{holder.name!r}")
+            log.info("%s (%s) is silent: %s takes the side over", hello.side, holder.name,
+                     hello.name)
+        team = Team(hello.side, identity, hello.name, heard_s=self.match.t_s)
         self.teams[hello.side] = team
         stats = self.stats[hello.side]
         stats.name = hello.name
@@ -262,7 +298,7 @@ class Server:
         log.info("%s joined as %s at t=%.3f s", hello.name, hello.side, self.match.t_s)
         self._send(identity, {"type": "welcome", "side": hello.side, "mode": self.config.mode,
                               "field": self.field.to_json()})
-        if self.match.seq > 0 or self.config.mode == "realtime":
+        if self._started:
             self._send_frame(team, self.match.frame_json(with_field=True).encode())
 
     def _command(self, identity: bytes, message: dict[str, Any]) -> None:
@@ -282,6 +318,7 @@ class Server:
             stats.late_commands += 1
         team.newest_seq = command.seq
         team.lagging = False
+        team.heard_s = self.match.t_s
         self.match.set_wheels(team.side, command.wheels)
 
     def _bye(self, identity: bytes) -> None:
@@ -313,8 +350,17 @@ class Server:
             self.pub.send(with_field)
         else:
             self.pub.send(payload)
-        for sink in self.sinks:
-            sink.frame(self.match, text)
+        for sink in list(self.sinks):
+            try:
+                sink.frame(self.match, text)
+            except Exception:
+                # A full disk or a lost window must not stop the match.
+                log.exception("dropping the frame sink %s", type(sink).__name__)
+                self.sinks.remove(sink)
+                try:
+                    sink.close()
+                except Exception:
+                    log.exception("closing the dropped sink failed too")
 
     # ------------------------------------------------------------ running
 
@@ -334,6 +380,7 @@ class Server:
     def run(self) -> dict[str, Any]:
         """Play the match to its end; return the result."""
         self.wait_for_teams()
+        self._started = True
         start = time.monotonic()
         if self.config.mode == "lockstep":
             self._run_lockstep()
@@ -408,7 +455,7 @@ class Server:
 
 
 def _child_env() -> dict[str, str]:
-    import os
+    """The environment of a built-in team: this package importable."""
     env = dict(os.environ)
     package_dir = str(Path(__file__).resolve().parent.parent)
     env["PYTHONPATH"] = package_dir + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
