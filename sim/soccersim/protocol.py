@@ -14,6 +14,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+import orjson
+
 from .field import PROTOCOL_VERSION, SIDES
 
 MAX_MESSAGE_BYTES = 64 * 1024
@@ -81,6 +83,45 @@ def decode(raw: bytes) -> dict[str, Any]:
         raise ProtocolError("bad_schema", f"unknown message type {kind!r}: expected one "
                                           f"of {', '.join(TEAM_MESSAGES)}")
     return message
+
+
+def quick_command(raw: bytes, side: str, robots_per_team: int) -> Command | None:
+    """A command in the form teams send every frame, parsed the fast way;
+    None for anything else, which `decode` and `parse_command` then check
+    and name what is wrong.
+
+    This is the lockstep loop's hot path: orjson parses a command several
+    times faster than the json module, and a command whose every value has
+    its exact type (int ids, float speeds, finite) needs none of the checks
+    that only name a fault. orjson reads big integers as floats and rejects
+    NaN literals, so anything not of the common form goes the strict way,
+    and both ways accept the same commands with the same numbers.
+    """
+    if len(raw) > MAX_MESSAGE_BYTES:
+        return None
+    try:
+        message = orjson.loads(raw)
+    except orjson.JSONDecodeError:
+        return None
+    if type(message) is not dict or message.get("type") != "command":
+        return None
+    seq = message.get("seq")
+    wheels = message.get("wheels")
+    if type(seq) is not int or seq < 0 or type(wheels) is not list:
+        return None
+    parsed = []
+    seen = 0
+    for wheel in wheels:
+        if type(wheel) is not dict or wheel.get("team", side) != side:
+            return None
+        robot_id, left, right = wheel.get("id"), wheel.get("left"), wheel.get("right")
+        if (type(robot_id) is not int or not 0 <= robot_id < robots_per_team
+                or seen >> robot_id & 1 or type(left) is not float or type(right) is not float
+                or left - left != 0.0 or right - right != 0.0):   # x - x is NaN if x is not finite
+            return None
+        seen |= 1 << robot_id
+        parsed.append((robot_id, left, right))
+    return Command(seq, tuple(parsed))
 
 
 def _is_int(value: Any) -> bool:

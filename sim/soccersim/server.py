@@ -27,7 +27,8 @@ import zmq
 
 from . import field as fira
 from .match import Match
-from .protocol import MODES, ProtocolError, decode, encode, parse_command, parse_hello
+from .protocol import (MODES, Command, ProtocolError, decode, encode, parse_command,
+                       parse_hello, quick_command)
 from .teams import POLICIES, TEAM_CHOICES
 
 log = logging.getLogger(__name__)
@@ -35,6 +36,10 @@ log = logging.getLogger(__name__)
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
 BUILTIN_TRANSPORTS = ("ipc", "tcp")
+# EVENTS read as plain ints: pyzmq's wrapping of the flags in enums costs
+# more than reading them, several times a frame.
+_get = zmq.backend.Socket.get
+_EVENTS, _POLLIN = int(zmq.EVENTS), int(zmq.POLLIN)
 
 
 @dataclass
@@ -242,7 +247,7 @@ class Server:
         router = self.router
         deadline = time.monotonic() + timeout_s
         while True:
-            while router.getsockopt(zmq.EVENTS) & zmq.POLLIN:
+            while _get(router, _EVENTS) & _POLLIN:
                 self._handle(router.recv_multipart())
             remaining_s = deadline - time.monotonic()
             if remaining_s <= 0 or not self._poller.poll(max(1, int(remaining_s * 1000 + 0.999))):
@@ -255,6 +260,12 @@ class Server:
                                                                f"not {len(parts) - 1}"))
             return
         try:
+            team = self._team_of(identity)
+            if team is not None:
+                command = quick_command(parts[1], team.side, self.field.robots_per_team)
+                if command is not None and command.seq <= self.match.seq:
+                    self._apply(team, command)
+                    return
             message = decode(parts[1])
             kind = message["type"]
             if kind == "hello":
@@ -306,10 +317,14 @@ class Server:
         if team is None:
             raise ProtocolError("not_registered", "send hello before commands")
         command = parse_command(message, team.side, self.field.robots_per_team)
-        stats = self.stats[team.side]
         if command.seq > self.match.seq:
             raise ProtocolError("bad_schema", f"command.seq {command.seq} answers a frame not "
                                               f"sent yet (newest is {self.match.seq})", command.seq)
+        self._apply(team, command)
+
+    def _apply(self, team: Team, command: Command) -> None:
+        """Take a checked command for a frame already sent."""
+        stats = self.stats[team.side]
         if command.seq < team.newest_seq:
             stats.stale_commands += 1
             return

@@ -11,11 +11,11 @@ runs with no Prolog.
 
 from __future__ import annotations
 
-import json
 import logging
 import math
 from typing import Any, Callable
 
+import orjson
 import zmq
 
 from .field import PROTOCOL_VERSION, Field
@@ -97,32 +97,45 @@ class TeamClient:
         frame_timeout_s."""
         socket = self.context.socket(zmq.DEALER)
         socket.setsockopt(zmq.LINGER, 200)
+        timeout_ms = int(welcome_timeout_s * 1000)
+        socket.setsockopt(zmq.RCVTIMEO, timeout_ms)
         socket.connect(self.endpoint)
-        poller = zmq.Poller()
-        poller.register(socket, zmq.POLLIN)
+        # EVENTS read as plain ints: pyzmq's enum wrapping costs more than
+        # reading the flag, on every frame.
+        events, pollin = int(zmq.EVENTS), int(zmq.POLLIN)
+        get = zmq.backend.Socket.get
         try:
-            socket.send(json.dumps({"type": "hello", "side": self.side, "name": self.name,
-                                    "protocol": PROTOCOL_VERSION}).encode())
+            socket.send(orjson.dumps({"type": "hello", "side": self.side, "name": self.name,
+                                      "protocol": PROTOCOL_VERSION}))
             while True:
-                timeout_s = welcome_timeout_s if self.field is None else frame_timeout_s
-                if not poller.poll(int(timeout_s * 1000)):
+                # A receive with a time-out waits for the frame itself: one
+                # wait a frame, no poll before it.
+                try:
+                    raw = socket.recv()
+                except zmq.Again:
                     log.warning("%s %s: the simulator is silent, leaving", self.side, self.name)
                     break
                 # Read all that is queued and answer only the newest frame:
                 # in real time a slow team would otherwise fall ever behind.
                 frame = None
-                while socket.getsockopt(zmq.EVENTS) & zmq.POLLIN:
-                    message = json.loads(socket.recv())
+                while True:
+                    message = orjson.loads(raw)
                     if message.get("type") == "frame":
                         frame = message
                     elif not self._note(message):
                         return self.frames
+                    if not get(socket, events) & pollin:
+                        break
+                    raw = socket.recv()
+                if self.field is not None and timeout_ms != int(frame_timeout_s * 1000):
+                    timeout_ms = int(frame_timeout_s * 1000)
+                    socket.setsockopt(zmq.RCVTIMEO, timeout_ms)
                 if frame is None or self.field is None:
                     continue
                 if frame["play_mode"] == "end":
                     break
                 wheels = self.policy(frame, self.side, self.field)
-                socket.send(json.dumps(command_message(frame["seq"], wheels)).encode())
+                socket.send(orjson.dumps(command_message(frame["seq"], wheels)))
                 self.frames += 1
         finally:
             socket.close()
