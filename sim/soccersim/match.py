@@ -70,9 +70,7 @@ class Match:
 
     def set_wheels(self, side: str, wheels: Iterable[tuple[int, float, float]]) -> None:
         """Apply a side's wheel speeds (robot id, left m/s, right m/s)."""
-        first = self._first[side]
-        for robot_id, left_mps, right_mps in wheels:
-            self.world.set_wheels(first + robot_id, left_mps, right_mps)
+        self.world.set_team_wheels(self._first[side], wheels)
         self._heard_s[side] = self.t_s
 
     def stop_side(self, side: str) -> None:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import math
+from typing import Iterable
 
 import numpy as np
 import pymunk
@@ -84,6 +85,16 @@ class World:
         self._velocities = np.zeros((n_bodies, 3))
         self._write = batch.Buffer()
         self._write.set_float_buf(self._velocities)
+        # Views on the state and velocity arrays, made once: slicing them
+        # anew every frame costs as much as the arithmetic on them.
+        n = self.n_robots
+        vel, state = self._velocities, self.state
+        self._body_velocities, self._state_velocities = vel[:n + 1], state[:, 3:6]
+        self._control_vx, self._control_vy = vel[n + 1:2 * n + 1, 0], vel[n + 1:2 * n + 1, 1]
+        self._control_omega = vel[n + 1:2 * n + 1, 2]
+        self._robot_theta, self._robot_omega = state[:n, 2], state[:n, 5]
+        self._heading = np.zeros(n)
+        self._trig = np.zeros(n)
 
     def _add_walls(self) -> None:
         f = self.field
@@ -167,11 +178,21 @@ class World:
 
     def set_wheels(self, robot: int, left_mps: float, right_mps: float) -> None:
         """Command one robot's wheel speeds, clamped to the league's limit."""
+        self.set_team_wheels(robot, ((0, left_mps, right_mps),))
+
+    def set_team_wheels(self, first: int, wheels: Iterable[tuple[int, float, float]]) -> None:
+        """Command the wheel speeds (id, left m/s, right m/s) of robots
+        numbered from `first`: a whole team's command in one call, since
+        the lockstep loop takes two of them every frame."""
         vmax = self.field.max_wheel_speed_mps
-        left = min(max(left_mps, -vmax), vmax)
-        right = min(max(right_mps, -vmax), vmax)
-        self._speed_mps[robot] = (left + right) / 2.0
-        self._omega_rps[robot] = (right - left) / self.field.wheel_track_m
+        track_m = self.field.wheel_track_m
+        speed_mps, omega_rps = self._speed_mps, self._omega_rps
+        for robot_id, left_mps, right_mps in wheels:
+            # clamped to [-vmax, vmax] (as min(max(...)) would, at half its cost)
+            left = vmax if left_mps > vmax else -vmax if left_mps < -vmax else left_mps
+            right = vmax if right_mps > vmax else -vmax if right_mps < -vmax else right_mps
+            speed_mps[first + robot_id] = (left + right) / 2.0
+            omega_rps[first + robot_id] = (right - left) / track_m
 
     def wheel_command(self, robot: int) -> tuple[float, float]:
         """The (speed m/s, turn rate rad/s) a robot's wheels ask for now."""
@@ -226,12 +247,13 @@ class World:
             ball_speed = MAX_BALL_SPEED_MPS
         substeps = min(MAX_SUBSTEPS, max(MIN_SUBSTEPS, math.ceil(
             (ball_speed + 2.0 * f.max_wheel_speed_mps) * f.dt_s / f.ball_radius_m)))
-        vel = self._velocities
-        vel[:n + 1] = state[:, 3:6]
-        heading = state[:n, 2] + state[:n, 5] * (self.field.dt_s / 2.0)
-        vel[n + 1:2 * n + 1, 0] = self._speed_mps * np.cos(heading)
-        vel[n + 1:2 * n + 1, 1] = self._speed_mps * np.sin(heading)
-        vel[n + 1:2 * n + 1, 2] = self._omega_rps
+        np.copyto(self._body_velocities, self._state_velocities)
+        heading, trig = self._heading, self._trig
+        np.multiply(self._robot_omega, f.dt_s / 2.0, out=heading)
+        np.add(self._robot_theta, heading, out=heading)
+        np.multiply(self._speed_mps, np.cos(heading, out=trig), out=self._control_vx)
+        np.multiply(self._speed_mps, np.sin(heading, out=trig), out=self._control_vy)
+        np.copyto(self._control_omega, self._omega_rps)
         batch.set_space_bodies(self.space, _VELOCITY_FIELDS, self._write)
         space_step = self.space.step
         substep_dt_s = f.dt_s / substeps
