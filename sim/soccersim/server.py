@@ -36,10 +36,13 @@ log = logging.getLogger(__name__)
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
 BUILTIN_TRANSPORTS = ("ipc", "tcp")
-# EVENTS read as plain ints: pyzmq's wrapping of the flags in enums costs
-# more than reading them, several times a frame.
-_get = zmq.backend.Socket.get
-_EVENTS, _POLLIN = int(zmq.EVENTS), int(zmq.POLLIN)
+# The lockstep loop calls pyzmq's backend with plain ints: the friendlier
+# layer above it wraps flags and options in enums (SNDMORE | flags on every
+# part of a send_multipart), which costs more than the libzmq call itself,
+# several times a frame.
+_get, _send, _recv = zmq.backend.Socket.get, zmq.backend.Socket.send, zmq.backend.Socket.recv
+_EVENTS, _POLLIN, _RCVMORE, _SNDMORE = (int(flag) for flag in (zmq.EVENTS, zmq.POLLIN,
+                                                                zmq.RCVMORE, zmq.SNDMORE))
 
 
 @dataclass
@@ -218,7 +221,8 @@ class Server:
 
     def _send(self, identity: bytes, message: dict[str, Any] | bytes) -> None:
         payload = message if isinstance(message, bytes) else encode(message)
-        self.router.send_multipart([identity, payload])
+        _send(self.router, identity, _SNDMORE)
+        _send(self.router, payload, 0)
 
     def _reject(self, identity: bytes, error: ProtocolError) -> None:
         self.rejected += 1
@@ -248,7 +252,10 @@ class Server:
         deadline = time.monotonic() + timeout_s
         while True:
             while _get(router, _EVENTS) & _POLLIN:
-                self._handle(router.recv_multipart())
+                parts = [_recv(router)]
+                while _get(router, _RCVMORE):
+                    parts.append(_recv(router))
+                self._handle(parts)
             remaining_s = deadline - time.monotonic()
             if remaining_s <= 0 or not self._poller.poll(max(1, int(remaining_s * 1000 + 0.999))):
                 return
