@@ -40,11 +40,15 @@ def chase(frame: dict[str, Any], side: str, field: Field) -> Wheels:
     """Every robot drives at the ball, from behind it as seen from the goal it
     attacks, front or back first, whichever needs the smaller turn (a cube
     robot drives as well backwards)."""
+    # Written for speed (it answers every lockstep frame): math's functions
+    # bound to locals, min and max as comparisons, with the same results.
+    atan2, cos, hypot, remainder = math.atan2, math.cos, math.hypot, math.remainder
     ball = frame["ball"]
+    ball_x, ball_y = ball["x"], ball["y"]
     goal_x = field.half_length_m if side == "blue" else -field.half_length_m
-    to_goal = math.atan2(-ball["y"], goal_x - ball["x"])
-    aim_x = ball["x"] - CHASE_BEHIND_M * math.cos(to_goal)
-    aim_y = ball["y"] - CHASE_BEHIND_M * math.sin(to_goal)
+    to_goal = atan2(-ball_y, goal_x - ball_x)
+    aim_x = ball_x - CHASE_BEHIND_M * cos(to_goal)
+    aim_y = ball_y - CHASE_BEHIND_M * math.sin(to_goal)
     vmax = field.max_wheel_speed_mps
     half_track = field.wheel_track_m / 2.0
     wheels = []
@@ -52,17 +56,28 @@ def chase(frame: dict[str, Any], side: str, field: Field) -> Wheels:
         if robot["team"] != side:
             continue
         dx, dy = aim_x - robot["x"], aim_y - robot["y"]
-        error = math.remainder(math.atan2(dy, dx) - robot["theta"], 2.0 * math.pi)
+        error = remainder(atan2(dy, dx) - robot["theta"], _TWO_PI)
         direction = 1.0
-        if abs(error) > math.pi / 2.0:
+        if abs(error) > _HALF_PI:
             direction = -1.0
-            error = math.remainder(error + math.pi, 2.0 * math.pi)
-        speed = direction * vmax * max(0.0, math.cos(error)) * min(1.0, 4.0 * math.hypot(dx, dy))
+            error = remainder(error + math.pi, _TWO_PI)
+        facing = cos(error)
+        near = 4.0 * hypot(dx, dy)
+        speed = (direction * vmax * (facing if facing > 0.0 else 0.0)
+                 * (near if near < 1.0 else 1.0))
         turn = CHASE_TURN_GAIN * error
         left, right = speed - turn * half_track, speed + turn * half_track
-        scale = max(1.0, abs(left) / vmax, abs(right) / vmax)
+        scale = 1.0
+        if abs(left) / vmax > scale:
+            scale = abs(left) / vmax
+        if abs(right) / vmax > scale:
+            scale = abs(right) / vmax
         wheels.append((robot["id"], left / scale, right / scale))
     return wheels
+
+
+_TWO_PI = 2.0 * math.pi
+_HALF_PI = math.pi / 2.0
 
 
 POLICIES: dict[str, Policy] = {"idle": idle, "chase": chase}
