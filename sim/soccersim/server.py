@@ -27,7 +27,8 @@ import zmq
 
 from . import field as fira
 from .match import Match
-from .protocol import MODES, ProtocolError, decode, encode, parse_command, parse_hello
+from .protocol import (MODES, Command, ProtocolError, decode, encode, parse_command,
+                       parse_hello, quick_command)
 from .teams import POLICIES, TEAM_CHOICES
 
 log = logging.getLogger(__name__)
@@ -35,6 +36,13 @@ log = logging.getLogger(__name__)
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
 BUILTIN_TRANSPORTS = ("ipc", "tcp")
+# The lockstep loop calls pyzmq's backend with plain ints: the friendlier
+# layer above it wraps flags and options in enums (SNDMORE | flags on every
+# part of a send_multipart), which costs more than the libzmq call itself,
+# several times a frame.
+_get, _send, _recv = zmq.backend.Socket.get, zmq.backend.Socket.send, zmq.backend.Socket.recv
+_EVENTS, _POLLIN, _RCVMORE, _SNDMORE = (int(flag) for flag in (zmq.EVENTS, zmq.POLLIN,
+                                                                zmq.RCVMORE, zmq.SNDMORE))
 
 
 @dataclass
@@ -213,7 +221,8 @@ class Server:
 
     def _send(self, identity: bytes, message: dict[str, Any] | bytes) -> None:
         payload = message if isinstance(message, bytes) else encode(message)
-        self.router.send_multipart([identity, payload])
+        _send(self.router, identity, _SNDMORE)
+        _send(self.router, payload, 0)
 
     def _reject(self, identity: bytes, error: ProtocolError) -> None:
         self.rejected += 1
@@ -242,8 +251,11 @@ class Server:
         router = self.router
         deadline = time.monotonic() + timeout_s
         while True:
-            while router.getsockopt(zmq.EVENTS) & zmq.POLLIN:
-                self._handle(router.recv_multipart())
+            while _get(router, _EVENTS) & _POLLIN:
+                parts = [_recv(router)]
+                while _get(router, _RCVMORE):
+                    parts.append(_recv(router))
+                self._handle(parts)
             remaining_s = deadline - time.monotonic()
             if remaining_s <= 0 or not self._poller.poll(max(1, int(remaining_s * 1000 + 0.999))):
                 return
@@ -255,6 +267,12 @@ class Server:
                                                                f"not {len(parts) - 1}"))
             return
         try:
+            team = self._team_of(identity)
+            if team is not None:
+                command = quick_command(parts[1], team.side, self.field.robots_per_team)
+                if command is not None and command.seq <= self.match.seq:
+                    self._apply(team, command)
+                    return
             message = decode(parts[1])
             kind = message["type"]
             if kind == "hello":
@@ -306,10 +324,14 @@ class Server:
         if team is None:
             raise ProtocolError("not_registered", "send hello before commands")
         command = parse_command(message, team.side, self.field.robots_per_team)
-        stats = self.stats[team.side]
         if command.seq > self.match.seq:
             raise ProtocolError("bad_schema", f"command.seq {command.seq} answers a frame not "
                                               f"sent yet (newest is {self.match.seq})", command.seq)
+        self._apply(team, command)
+
+    def _apply(self, team: Team, command: Command) -> None:
+        """Take a checked command for a frame already sent."""
+        stats = self.stats[team.side]
         if command.seq < team.newest_seq:
             stats.stale_commands += 1
             return

@@ -11,11 +11,11 @@ runs with no Prolog.
 
 from __future__ import annotations
 
-import json
 import logging
 import math
 from typing import Any, Callable
 
+import orjson
 import zmq
 
 from .field import PROTOCOL_VERSION, Field
@@ -40,11 +40,15 @@ def chase(frame: dict[str, Any], side: str, field: Field) -> Wheels:
     """Every robot drives at the ball, from behind it as seen from the goal it
     attacks, front or back first, whichever needs the smaller turn (a cube
     robot drives as well backwards)."""
+    # Written for speed (it answers every lockstep frame): math's functions
+    # bound to locals, min and max as comparisons, with the same results.
+    atan2, cos, hypot, remainder = math.atan2, math.cos, math.hypot, math.remainder
     ball = frame["ball"]
+    ball_x, ball_y = ball["x"], ball["y"]
     goal_x = field.half_length_m if side == "blue" else -field.half_length_m
-    to_goal = math.atan2(-ball["y"], goal_x - ball["x"])
-    aim_x = ball["x"] - CHASE_BEHIND_M * math.cos(to_goal)
-    aim_y = ball["y"] - CHASE_BEHIND_M * math.sin(to_goal)
+    to_goal = atan2(-ball_y, goal_x - ball_x)
+    aim_x = ball_x - CHASE_BEHIND_M * cos(to_goal)
+    aim_y = ball_y - CHASE_BEHIND_M * math.sin(to_goal)
     vmax = field.max_wheel_speed_mps
     half_track = field.wheel_track_m / 2.0
     wheels = []
@@ -52,17 +56,28 @@ def chase(frame: dict[str, Any], side: str, field: Field) -> Wheels:
         if robot["team"] != side:
             continue
         dx, dy = aim_x - robot["x"], aim_y - robot["y"]
-        error = math.remainder(math.atan2(dy, dx) - robot["theta"], 2.0 * math.pi)
+        error = remainder(atan2(dy, dx) - robot["theta"], _TWO_PI)
         direction = 1.0
-        if abs(error) > math.pi / 2.0:
+        if abs(error) > _HALF_PI:
             direction = -1.0
-            error = math.remainder(error + math.pi, 2.0 * math.pi)
-        speed = direction * vmax * max(0.0, math.cos(error)) * min(1.0, 4.0 * math.hypot(dx, dy))
+            error = remainder(error + math.pi, _TWO_PI)
+        facing = cos(error)
+        near = 4.0 * hypot(dx, dy)
+        speed = (direction * vmax * (facing if facing > 0.0 else 0.0)
+                 * (near if near < 1.0 else 1.0))
         turn = CHASE_TURN_GAIN * error
         left, right = speed - turn * half_track, speed + turn * half_track
-        scale = max(1.0, abs(left) / vmax, abs(right) / vmax)
+        scale = 1.0
+        if abs(left) / vmax > scale:
+            scale = abs(left) / vmax
+        if abs(right) / vmax > scale:
+            scale = abs(right) / vmax
         wheels.append((robot["id"], left / scale, right / scale))
     return wheels
+
+
+_TWO_PI = 2.0 * math.pi
+_HALF_PI = math.pi / 2.0
 
 
 POLICIES: dict[str, Policy] = {"idle": idle, "chase": chase}
@@ -97,32 +112,45 @@ class TeamClient:
         frame_timeout_s."""
         socket = self.context.socket(zmq.DEALER)
         socket.setsockopt(zmq.LINGER, 200)
+        timeout_ms = int(welcome_timeout_s * 1000)
+        socket.setsockopt(zmq.RCVTIMEO, timeout_ms)
         socket.connect(self.endpoint)
-        poller = zmq.Poller()
-        poller.register(socket, zmq.POLLIN)
+        # EVENTS read as plain ints: pyzmq's enum wrapping costs more than
+        # reading the flag, on every frame.
+        events, pollin = int(zmq.EVENTS), int(zmq.POLLIN)
+        get = zmq.backend.Socket.get
         try:
-            socket.send(json.dumps({"type": "hello", "side": self.side, "name": self.name,
-                                    "protocol": PROTOCOL_VERSION}).encode())
+            socket.send(orjson.dumps({"type": "hello", "side": self.side, "name": self.name,
+                                      "protocol": PROTOCOL_VERSION}))
             while True:
-                timeout_s = welcome_timeout_s if self.field is None else frame_timeout_s
-                if not poller.poll(int(timeout_s * 1000)):
+                # A receive with a time-out waits for the frame itself: one
+                # wait a frame, no poll before it.
+                try:
+                    raw = socket.recv()
+                except zmq.Again:
                     log.warning("%s %s: the simulator is silent, leaving", self.side, self.name)
                     break
                 # Read all that is queued and answer only the newest frame:
                 # in real time a slow team would otherwise fall ever behind.
                 frame = None
-                while socket.getsockopt(zmq.EVENTS) & zmq.POLLIN:
-                    message = json.loads(socket.recv())
+                while True:
+                    message = orjson.loads(raw)
                     if message.get("type") == "frame":
                         frame = message
                     elif not self._note(message):
                         return self.frames
+                    if not get(socket, events) & pollin:
+                        break
+                    raw = socket.recv()
+                if self.field is not None and timeout_ms != int(frame_timeout_s * 1000):
+                    timeout_ms = int(frame_timeout_s * 1000)
+                    socket.setsockopt(zmq.RCVTIMEO, timeout_ms)
                 if frame is None or self.field is None:
                     continue
                 if frame["play_mode"] == "end":
                     break
                 wheels = self.policy(frame, self.side, self.field)
-                socket.send(json.dumps(command_message(frame["seq"], wheels)).encode())
+                socket.send(orjson.dumps(command_message(frame["seq"], wheels)))
                 self.frames += 1
         finally:
             socket.close()
