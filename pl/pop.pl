@@ -16,7 +16,7 @@
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
 :- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
 :- use_module(library(ordsets), [ord_union/3, ord_memberchk/2, list_to_ord_set/2]).
-:- use_module(library(pairs), [pairs_values/2]).
+:- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
 :- use_module(library(error), [must_be/2, existence_error/2]).
 :- use_module(library(debug), [debug/3]).
@@ -460,8 +460,53 @@ relaxed_costs(Ctx, State, h(Costs, ByPI, Actions, Achievers)) :-
     % atoms became final cheapest first and were pushed on the front
     map_assoc(reverse, ByPI0, ByPI),
     assoc_to_keys(Done, Instances),
-    index_atoms(Instances, Actions),
+    index_instances(Instances, Actions),
     achiever_counts(Ctx, Instances, Achievers).
+
+%   Actions: the ground instances by predicate (key PI) and by predicate,
+%   argument position and ground argument value (key PI-I-V), each list
+%   with its length, so a step is matched against the fewest candidates.
+index_instances(Instances, Actions) :-
+    findall(Key-A, ( member(A, Instances),
+                     instance_key(A, Key)
+                   ),
+            Pairs),
+    msort(Pairs, Sorted),
+    group_pairs_by_key(Sorted, Groups),
+    findall(Key-(Len-As), ( member(Key-As, Groups),
+                            length(As, Len)
+                          ),
+            Entries),
+    list_to_assoc(Entries, Actions).
+
+instance_key(A, PI) :-
+    pi_of(A, PI).
+instance_key(A, PI-I-V) :-
+    compound(A),
+    pi_of(A, PI),
+    arg(I, A, V),
+    ground(V).
+
+%   The candidate instances for A: the shortest list among its keys.
+instance_candidates(Actions, A, Candidates) :-
+    pi_of(A, PI),
+    get_assoc(PI, Actions, Len0-All),
+    findall(0-Key, ( compound(A),
+                     arg(I, A, V),
+                     ground(V),
+                     Key = PI-I-V
+                   ),
+            Keys),
+    foldl(shorter_candidates(Actions), Keys, Len0-All, _-Candidates).
+
+shorter_candidates(Actions, _-Key, Len0-C0, Len-C) :-
+    (   get_assoc(Key, Actions, Len1-C1)
+    ->  (   Len1 < Len0
+        ->  Len-C = Len1-C1
+        ;   Len-C = Len0-C0
+        )
+    ;   Len-C = 0-[]
+    ).
 
 %   Achievers: ground atom -> how many reachable ground actions add it.
 achiever_counts(Ctx, Instances, Achievers) :-
@@ -643,19 +688,27 @@ step_goals_cost(Ctx, Agenda, act(N, A), H0, H) :-
     (   ground(A)
     ->  H = H0
     ;   include(goal_of_step(N), Agenda, Goals),
+        include(fluent_goal(Ctx), Goals, Fluents),
         aggregate_all(min(C), ( ground_instance(Ctx, A),
-                                goals_cost(Ctx, Goals, C)
+                                foldl(fluent_goal_cost(Ctx), Fluents, 0, C)
                               ),
                       Min),
         H is H0 + Min
     ).
 
+fluent_goal(Ctx, goal(P, _)) :-
+    classify(Ctx, P, fluent).
+
+fluent_goal_cost(Ctx, goal(P, _), H0, H) :-
+    fluent_cost(Ctx, P, C),
+    C \== inf,
+    H is H0 + C.
+
 goal_of_step(N, goal(_, M)) :-
     M == N.
 
 ground_instance(ctx(_, _, _, h(_, _, Actions, _), _), A) :-
-    pi_of(A, PI),
-    get_assoc(PI, Actions, Instances),
+    instance_candidates(Actions, A, Instances),
     member(A, Instances).
 
 goals_cost(Ctx, Goals, H) :-
@@ -950,8 +1003,34 @@ propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), Plan) :-
         Count =< Limit
     ->  member(C, Sols),
         propagate(Ctx, plan(As, Os, Ls, Agenda1, DC1), Plan)
+    ;   member(act(_, A), As),
+        \+ ground(A),
+        step_instances(Ctx, A, DC1, Instances),
+        length(Instances, Count),
+        Count =< Limit,
+        \+ forall(member(I, Instances), I =@= A)
+    ->  member(A, Instances),
+        propagate(Ctx, plan(As, Os, Ls, Agenda0, DC1), Plan)
     ;   Plan = plan(As, Os, Ls, Agenda0, DC1)
     ).
+
+%   The reachable ground instances of a step's action that respect the
+%   constraints.  A step with few of them is grounded at once, so its
+%   open conditions are costed exactly and never need separation.
+step_instances(Ctx, A, DC, Instances) :-
+    term_variables(A, Vs),
+    include(constrains(Vs), DC, Relevant),
+    findall(A, ( ground_instance(Ctx, A),
+                 check_constraints(Relevant, _)
+               ),
+            Instances).
+
+constrains(Vs, C) :-
+    term_variables(C, CVs),
+    member(V, CVs),
+    member(W, Vs),
+    V == W,
+    !.
 
                  /*******************************
                  *          ORDERINGS           *

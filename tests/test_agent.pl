@@ -21,6 +21,7 @@ a_on_b([on(a, b), on(b, table), clear(a)]).
 
 %   A goal source that holds the planner until the test opens the gate.
 gated_goals(Goals) :-
+    thread_send_message(agent_test_gate, entered),
     thread_get_message(agent_test_gate, open),
     Goals = [on(a, b)].
 
@@ -79,6 +80,7 @@ test(newest_perception_wins, [ setup(message_queue_create(_, [alias(agent_test_g
     two_on_table(S0),
     a_on_b(S1),
     planner_post(p, S0),
+    thread_get_message(agent_test_gate, entered, [timeout(10)]),
     % the planner is now held inside its first cycle; three more arrive
     planner_post(p, S0),
     planner_post(p, S0),
