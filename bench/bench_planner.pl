@@ -19,8 +19,14 @@
 :- use_module(library(lists), [nth1/3, last/2, append/3]).
 :- use_module(library(apply), [foldl/4, maplist/3]).
 
-%   Blocks-world instances per size and the time-out for each.
-instances_per_size(3).
+%   Blocks-world instances per size and the time-out for each: three
+%   seeds for 4 and 5 blocks (all must solve within 1 s), two for 6 to
+%   10, so the time-outs keep `make bench` near five minutes.
+instances_per_size(N, 3) :-
+    N =< 5,
+    !.
+instances_per_size(_, 2).
+
 timeout_seconds(30).
 
 main :-
@@ -29,8 +35,8 @@ main :-
     run(blocks, sussman,
         [on(c, a), on(a, table), on(b, table), clear(c), clear(b)],
         [on(a, b), on(b, c)], [depth(10), time_limit(Timeout)]),
-    instances_per_size(K),
     forall(( between(4, 10, N),
+             instances_per_size(N, K),
              between(1, K, Seed)
            ),
            ( blocks_instance(N, Seed, State, Goals),

@@ -18,9 +18,6 @@
 :- initialization(cpop_banner).
 
 cpop_banner :-
-    (   current_prolog_flag(toplevel_goal, default)
-    ->  true
-    ;   format("cpop loaded: pop, continuouspop, agent, plan_display; domains blocks, grid.~n\c
-                Try: ?- plan(blocks, [on(c,a),on(a,table),on(b,table),clear(c),clear(b)],~n\c
-                \x20                 [on(a,b),on(b,c)], P), print_plan(P).~n")
-    ).
+    format("cpop loaded: pop, continuouspop, agent, plan_display; domains blocks, grid.~n\c
+            Try: ?- plan(blocks, [on(c,a),on(a,table),on(b,table),clear(c),clear(b)],~n\c
+            \x20                 [on(a,b),on(b,c)], P), print_plan(P).~n").
