@@ -17,7 +17,7 @@
             plan_goals/2,               % +Plan, -Goals
             current_state/1             % -State
           ]).
-:- use_module(pop, [pop_search/5, plan_actions/2, initial_plan/2]).
+:- use_module(pop, [pop_search/5, plan_actions/2, initial_plan/2, complete_plan/2]).
 :- use_module(library(apply), [maplist/2, maplist/3, exclude/3, partition/4]).
 :- use_module(library(lists), [member/2, append/3, select/3]).
 :- use_module(library(option), [option/2, option/3]).
@@ -357,10 +357,16 @@ solve_open_preconditions(Plan0, DB, Plan) :-
 
 solve_open_preconditions(Plan0, DB, Plan, Options) :-
     setting_value(domain, Domain),
-    current_state(State),
-    pop_search(Domain, State, Plan0, Result, [depth(DB)|Options]),
-    debug(cpop(continuous), 'solve_open_preconditions: ~p', [Result]),
-    Result = plan(Plan, _).
+    Plan0 = plan(As, _, _, _, _),
+    length(As, NA),
+    (   NA =< DB,
+        complete_plan(Domain, Plan0)
+    ->  Plan = Plan0
+    ;   current_state(State),
+        pop_search(Domain, State, Plan0, Result, [depth(DB)|Options]),
+        debug(cpop(continuous), 'solve_open_preconditions: ~p', [Result]),
+        Result = plan(Plan, _)
+    ).
 
 %!  unexecuted_action(+Plan0, -Plan, -Action) is det.
 %

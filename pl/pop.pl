@@ -6,6 +6,7 @@
             plan_steps/2,               % +Plan, -Actions
             plan_actions/2,             % +Plan, -Steps
             condition_kind/3,           % +Domain, +Condition, -Kind
+            complete_plan/2,            % +Domain, +Plan
             op(1150, xfx, <-),
             op(1150, xfx, <<)
           ]).
@@ -238,6 +239,17 @@ plan_actions(plan(As, Os, _, _, _), Steps) :-
 
 keyed_by_predecessors(Os, act(N, A), k(Count, N)-act(N, A)) :-
     aggregate_all(count, member(_ < N, Os), Count).
+
+%!  complete_plan(+Domain, +Plan) is semidet.
+%
+%   Plan has no flaw: no open precondition, no threat, no violated
+%   constraint.  Cheap (no heuristic is computed): the continuous planner
+%   tests it before it searches.
+
+complete_plan(Domain, Plan) :-
+    Plan = plan(_, _, _, [], DC),
+    check_constraints(DC, _),
+    all_threats(ctx(Domain, _, _, _, _), Plan, []).
 
 %!  condition_kind(+Domain, +Condition, -Kind) is det.
 %

@@ -192,6 +192,16 @@ test(static_and_test_preconditions, Steps == [inc(0, 1), inc(1, 2)]) :-
 test(test_bounds_plan, fail) :-
     plan(pop_count, [count(0)], [count(4)], _, [depth(6)]).
 
+test(complete_plan) :-
+    sussman_state(S),
+    plan(blocks, S, [on(a, b), on(b, c)], Plan),
+    assertion(complete_plan(blocks, Plan)),
+    initial_plan([on(a, b)], Open),
+    assertion(\+ complete_plan(blocks, Open)),
+    % a step that may delete a linked fluent before its consumer: a threat
+    Threatened = plan([act(1, move(b, table, a))], [], [cl(start, clear(a), finish)], [], []),
+    assertion(\+ complete_plan(blocks, Threatened)).
+
 test(condition_kinds) :-
     assertion(condition_kind(grid, at(c(1, 1)), fluent)),
     assertion(condition_kind(grid, valid_move(_, _), static)),
