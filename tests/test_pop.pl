@@ -49,6 +49,21 @@ pop_count:preconditions(inc(N, N1), [count(N), N < 3, succ(N, N1)]).
 pop_count:achieves(inc(_, N1), count(N1)).
 pop_count:deletes(inc(N, _), count(N)).
 
+% PDDL-like statics: types and a never-changing in_city/2 as << facts
+pop_trucks:preconditions(drive(T, From, To, City),
+                         [truck(T), at(T, From), in_city(From, City),
+                          in_city(To, City), From \= To]).
+pop_trucks:achieves(drive(T, _, To, _), at(T, To)).
+pop_trucks:deletes(drive(T, From, _, _), at(T, From)).
+pop_trucks:(truck(t1) << true).
+pop_trucks:(truck(t2) << true).
+pop_trucks:(in_city(L, C) << located(L, C)).
+pop_trucks:located(l1, c1).
+pop_trucks:located(l2, c1).
+pop_trucks:located(l3, c1).
+pop_trucks:located(m1, c2).
+pop_trucks:located(m2, c2).
+
 % an action with no preconditions/2 clause
 pop_broken:preconditions(other, []).
 pop_broken:achieves(orphan, g).
@@ -201,6 +216,14 @@ test(complete_plan) :-
     % a step that may delete a linked fluent before its consumer: a threat
     Threatened = plan([act(1, move(b, table, a))], [], [cl(start, clear(a), finish)], [], []),
     assertion(\+ complete_plan(blocks, Threatened)).
+
+test(statics_bind_parameters, Steps == [drive(t1, l1, l3, c1), drive(t2, m1, m2, c2)]) :-
+    plan(pop_trucks, [at(t1, l1), at(t2, m1)], [at(t1, l3), at(t2, m2)], Plan),
+    plan_steps(Plan, Steps0),
+    msort(Steps0, Steps).
+
+test(statics_exclude_other_city, fail) :-
+    plan(pop_trucks, [at(t2, m1)], [at(t2, l1)], _).
 
 test(condition_kinds) :-
     assertion(condition_kind(grid, at(c(1, 1)), fluent)),
