@@ -110,7 +110,12 @@ additive heuristic (h_add, VHPOP's ADD) of the open fluent conditions:
 the cost of a ground atom is the h_add cost of reaching it from State in
 the delete relaxation, computed once per planning call by a Dijkstra pass
 over the ground actions the reachable atoms enable; an open condition
-with variables costs the least of the atoms it unifies with.  Flaw
+with variables costs the least of the atoms it unifies with, and the
+open conditions of a step whose action has variables cost, together, as
+much as those of its cheapest reachable ground instance.  A step with at
+most 16 reachable ground instances (that respect the constraints) is
+grounded at once, branching on them, just as a cheap static relation is
+proved at once; a step with none prunes the plan.  Flaw
 selection: threats first; then the open condition with the fewest
 refinements (LCFR), newest first among equals.  Threats are resolved by
 promotion, demotion and, when the threat exists only under a unification,
