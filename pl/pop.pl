@@ -12,7 +12,7 @@
           ]).
 :- use_module(library(apply), [foldl/4, include/3, maplist/3]).
 :- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4, reverse/2, clumped/2]).
-:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, map_assoc/3, assoc_to_keys/2, list_to_assoc/2]).
+:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, map_assoc/3, assoc_to_keys/2, assoc_to_values/2, list_to_assoc/2]).
 :- use_module(library(aggregate), [aggregate_all/3]).
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
 :- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
@@ -478,7 +478,8 @@ relaxed_costs(Ctx, State, h(Costs, ByPI, Actions, Achievers)) :-
     map_assoc(reverse, ByPI0, ByPI),
     assoc_to_keys(Done, Instances),
     index_instances(Instances, Actions),
-    achiever_counts(Ctx, Instances, Achievers).
+    assoc_to_values(Done, Effects),
+    achiever_counts(Effects, Achievers).
 
 %   Actions: the ground instances by predicate (key PI) and by predicate,
 %   argument position and ground argument value (key PI-I-V), each list
@@ -525,14 +526,10 @@ shorter_candidates(Actions, _-Key, Len0-C0, Len-C) :-
     ;   Len-C = 0-[]
     ).
 
-%   Achievers: ground atom -> how many reachable ground actions add it.
-achiever_counts(Ctx, Instances, Achievers) :-
-    ctx_domain(Ctx, Domain),
-    findall(E, ( member(A, Instances),
-                 Domain:achieves(A, E),
-                 ground(E)
-               ),
-            Es),
+%   Achievers: ground atom -> how many reachable ground actions add it,
+%   from the effects of each instance (the values of Done).
+achiever_counts(Effects, Achievers) :-
+    append(Effects, Es),
     msort(Es, Sorted),
     clumped(Sorted, Counts),
     list_to_assoc(Counts, Achievers).
@@ -650,9 +647,9 @@ offer_instance(Ctx, A-Cost, Q0-Done0, Q-Done) :-
     (   get_assoc(A, Done0, _)
     ->  Q = Q0,
         Done = Done0
-    ;   put_assoc(A, Done0, Cost, Done),
-        ctx_domain(Ctx, Domain),
+    ;   ctx_domain(Ctx, Domain),
         findall(E, ( Domain:achieves(A, E), ground(E) ), Es),
+        put_assoc(A, Done0, Es, Done),
         foldl(queue_atom(Cost), Es, Q0, Q)
     ).
 
