@@ -19,7 +19,7 @@
 :- use_module(library(ordsets), [ord_union/3, ord_memberchk/2, list_to_ord_set/2]).
 :- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
-:- use_module(library(error), [must_be/2, existence_error/2]).
+:- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
 :- use_module(library(debug), [debug/3]).
 :- use_module(library(yall), [(>>)/2, (>>)/3, (>>)/4, (>>)/5]).
 
@@ -153,6 +153,7 @@ plan(Domain, State, Goals, Plan) :-
 %
 %   @error existence_error(module, Domain) if Domain is not loaded.
 %   @error type_error(nonneg, DB) if DB is not a non-negative integer.
+%   @error domain_error(non_negative_seconds, T) for a negative time limit.
 %   @error domain_error(fluent, Goal) if a goal is no condition of Domain.
 %   @error existence_error(preconditions, Domain:Action) if an action has
 %   no preconditions/2 clause.
@@ -197,7 +198,11 @@ pop_search(Domain0, State, Plan0, Result, Options) :-
     make_context(Domain, State, Plan0, Ctx),
     (   TimeLimit == inf
     ->  Deadline = inf
-    ;   must_be(nonneg, TimeLimit),
+    ;   must_be(number, TimeLimit),
+        (   TimeLimit >= 0
+        ->  true
+        ;   domain_error(non_negative_seconds, TimeLimit)
+        ),
         Deadline is T0 + TimeLimit
     ),
     (   MaxNodes == inf

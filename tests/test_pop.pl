@@ -253,6 +253,15 @@ test(node_budget_is_reproducible) :-
     assertion(P1 =@= P2),
     assertion(E1-G1 == E2-G2).
 
+test(time_limit_in_seconds, Why == time_limit) :-
+    sussman_state(S),
+    initial_plan([on(a, b), on(b, c)], P0),
+    pop_search(blocks, S, P0, no_plan(Why, _), [time_limit(0.0)]).
+
+test(error_negative_time_limit, error(domain_error(non_negative_seconds, -1.5))) :-
+    sussman_state(S),
+    plan(blocks, S, [on(a, b)], _, [time_limit(-1.5)]).
+
 test(exhausted, Why == exhausted) :-
     initial_plan([on(a, b)], P0),
     pop_search(blocks, [on(a, table), on(b, table), clear(a)], P0, no_plan(Why, _),
