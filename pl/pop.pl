@@ -708,11 +708,28 @@ step_goals_cost(Ctx, Agenda, act(N, A), H0, H) :-
     ->  H = H0
     ;   include(goal_of_step(N), Agenda, Goals),
         include(fluent_goal(Ctx), Goals, Fluents),
-        aggregate_all(min(C), ( ground_instance(Ctx, A),
-                                foldl(fluent_goal_cost(Ctx), Fluents, 0, C)
-                              ),
-                      Min),
+        lifted_step_cost(Ctx, A, Fluents, Cost),
+        Cost = min(Min),
         H is H0 + Min
+    ).
+
+%   Cost is min(C), C the least cost of Fluents over A's reachable ground
+%   instances, or `none` when no instance reaches them all.  It depends
+%   only on the variant of A and Fluents, so it is memoised (under a key
+%   no domain goal has) in the context's trie: many plans share a step.
+lifted_step_cost(Ctx, A, Fluents, Cost) :-
+    arg(5, Ctx, Memo),
+    Key = '$pop_step_cost'(A, Fluents),
+    (   trie_lookup(Memo, Key, Cost0)
+    ->  Cost = Cost0
+    ;   (   aggregate_all(min(C), ( ground_instance(Ctx, A),
+                                    foldl(fluent_goal_cost(Ctx), Fluents, 0, C)
+                                  ),
+                          Min)
+        ->  Cost = min(Min)
+        ;   Cost = none
+        ),
+        trie_insert(Memo, Key, Cost)
     ).
 
 fluent_goal(Ctx, goal(P, _)) :-
@@ -1024,9 +1041,7 @@ propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), Plan) :-
         propagate(Ctx, plan(As, Os, Ls, Agenda1, DC1), Plan)
     ;   member(act(_, A), As),
         \+ ground(A),
-        step_instances(Ctx, A, DC1, Instances),
-        length(Instances, Count),
-        Count =< Limit,
+        step_instances(Ctx, A, DC1, Limit, Instances),
         \+ forall(member(I, Instances), I =@= A)
     ->  member(A, Instances),
         propagate(Ctx, plan(As, Os, Ls, Agenda0, DC1), Plan)
@@ -1034,15 +1049,42 @@ propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), Plan) :-
     ).
 
 %   The reachable ground instances of a step's action that respect the
-%   constraints.  A step with few of them is grounded at once, so its
-%   open conditions are costed exactly and never need separation.
-step_instances(Ctx, A, DC, Instances) :-
+%   constraints, when there are at most Limit of them; fails otherwise.
+%   A step with few of them is grounded at once, so its open conditions
+%   are costed exactly and never need separation.  The enumeration stops
+%   at the first instance past Limit: most lifted steps have many.
+%   They depend only on the variant of A and its constraints, so they
+%   are memoised in the context's trie (`many` past Limit).
+step_instances(Ctx, A, DC, Limit, Instances) :-
+    Ctx = ctx(_, _, _, h(_, _, Actions, _), Memo),
     term_variables(A, Vs),
     include(constrains(Vs), DC, Relevant),
-    findall(A, ( ground_instance(Ctx, A),
-                 check_constraints(Relevant, _)
-               ),
-            Instances).
+    Key = '$pop_step_instances'(A, Relevant),
+    (   trie_lookup(Memo, Key, Found0)
+    ->  Found = Found0
+    ;   instance_candidates(Actions, A, Candidates),
+        (   matching_instances(Candidates, A, Relevant, Limit, Found1)
+        ->  Found = Found1
+        ;   Found = many
+        ),
+        trie_insert(Memo, Key, Found)
+    ),
+    Found \== many,
+    Instances = Found.
+
+%   The candidates (ground) that unify with A and respect Relevant, in
+%   order; fails once more than Left of them are found.
+matching_instances([], _, _, _, []).
+matching_instances([I|Is], A, Relevant, Left, Instances) :-
+    (   \+ \+ ( A = I,
+                check_constraints(Relevant, _)
+              )
+    ->  Left > 0,
+        Left1 is Left - 1,
+        Instances = [I|Instances1],
+        matching_instances(Is, A, Relevant, Left1, Instances1)
+    ;   matching_instances(Is, A, Relevant, Left, Instances)
+    ).
 
 constrains(Vs, C) :-
     term_variables(C, CVs),
