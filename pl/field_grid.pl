@@ -1,0 +1,283 @@
+:- module(field_grid,
+          [ field_grid_configure/1,     % +FieldDict
+            field_geometry/2,           % ?Key, -Value
+            grid_size/2,                % -Cols, -Rows
+            cell_size/2,                % -WidthM, -HeightM
+            point_to_cell_position/3,   % ?X, ?Y, ?Cell
+            cell_center/3,              % +Cell, -X, -Y
+            neighbor/2,                 % ?Cell, ?Cell1
+            cell_distance/3,            % +Cell0, +Cell1, -Moves
+            point_distance/5,           % +X0, +Y0, +X1, +Y1, -Metres
+            cell_in_own_field/1,        % ?Cell
+            centro_arco_propio/2,       % -Cell, -Point
+            centro_arco_contrario/2,    % -Cell, -Point
+            in_own_penalty_area/2,      % +X, +Y
+            clamp_to_field/4            % +X0, +Y0, -X, -Y
+          ]).
+:- use_module(library(clpfd)).
+:- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
+
+/** <module> The soccer field as a grid of cells
+
+The planner reasons about the field as a grid of cells about the size of
+a robot, as the original Rakiduam team did (28 columns by 23 rows over the
+2.20 x 1.80 m middle-league field). The grid is derived from the field
+geometry the simulator sends (docs/protocol.md), keeping the original's
+cell size, so the small league (1.50 x 1.30 m) gets a 19 x 17 grid.
+
+Everything here is *team-relative*: perceptions.pl turns every frame into
+the team's own frame, in which the team defends the goal at -x and attacks
+the goal at +x. The same code therefore plays blue and yellow. A cell is
+cell(Col, Row), Col 1..Cols from the own goal line towards the opponent
+goal, Row 1..Rows from -y to +y.
+
+point_to_cell_position/3 is a relation over library(clpfd) integers: a
+point gives its cell, a cell gives its centre point, and a cell whose
+column and row are still unbound is constrained to the grid, with its
+centre computed as soon as they are bound, so the planner can reason
+about cells it has not chosen yet.
+
+The geometry is process-wide (one simulator, one league); the default is
+the middle league until field_grid_configure/1 is called.
+*/
+
+%   The original's cell: 2.20 m / 28 columns by 1.80 m / 23 rows.
+original_cell(2.2/28, 1.8/23).
+
+:- dynamic grid/1.
+
+%!  field_grid_configure(+Field:dict) is det.
+%
+%   Derive the grid from the geometry of a `field` message of the wire
+%   protocol (a dict with at least `length_m` and `width_m`; the other
+%   keys of docs/protocol.md are kept for field_geometry/2).
+%
+%   @error type_error(dict, Field) when Field is not a dict.
+%   @error existence_error(key, K) when length_m or width_m is missing.
+%   @error domain_error(positive_field_size, L-W) for a degenerate field.
+
+field_grid_configure(Field) :-
+    must_be(dict, Field),
+    forall(member(K, [length_m, width_m]),
+           (   get_dict(K, Field, _)
+           ->  true
+           ;   existence_error(key, K)
+           )),
+    L is float(Field.length_m),
+    W is float(Field.width_m),
+    (   L > 0.1, W > 0.1
+    ->  true
+    ;   domain_error(positive_field_size, L-W)
+    ),
+    original_cell(CW0, CH0),
+    Cols is max(2, round(L/CW0)),
+    Rows is max(2, round(W/CH0)),
+    CW is L/Cols,
+    CH is W/Rows,
+    put_dict(_{cols:Cols, rows:Rows, cell_w:CW, cell_h:CH,
+               length:L, width:W}, Field, Grid),
+    with_mutex(field_grid,
+               (   retractall(grid(_)),
+                   assertz(grid(Grid))
+               )).
+
+%!  field_geometry(?Key, -Value) is nondet.
+%
+%   Value of Key in the configured field (the protocol's keys, e.g.
+%   `goal_width_m`, plus `cols`, `rows`, `cell_w`, `cell_h`, `length`,
+%   `width`).
+
+field_geometry(Key, Value) :-
+    grid(G),
+    get_dict(Key, G, Value).
+
+geo(Key, Value) :-
+    grid(G),
+    get_dict(Key, G, Value),
+    !.
+geo(Key, Value) :-
+    default_value(Key, Value).
+
+default_value(goal_width_m, 0.4).
+default_value(penalty_area_depth_m, 0.35).
+default_value(penalty_area_width_m, 0.8).
+default_value(robot_size_m, 0.075).
+default_value(ball_radius_m, 0.02135).
+default_value(max_wheel_speed_mps, 1.2).
+default_value(wheel_track_m, 0.065).
+default_value(robots_per_team, 5).
+default_value(dt_s, 0.016666666666666666).
+
+%!  grid_size(-Cols:int, -Rows:int) is det.
+
+grid_size(Cols, Rows) :-
+    geo(cols, Cols),
+    geo(rows, Rows).
+
+%!  cell_size(-WidthM:float, -HeightM:float) is det.
+
+cell_size(CW, CH) :-
+    geo(cell_w, CW),
+    geo(cell_h, CH).
+
+%!  point_to_cell_position(?X, ?Y, ?Cell) is det.
+%
+%   Cell = cell(Col, Row) is the grid cell holding the point (X, Y)
+%   (team frame, metres). With X and Y numbers, the cell follows (a
+%   point outside the field maps to the nearest border cell). Otherwise
+%   Col and Row are constrained to the grid with clpfd and X, Y become
+%   the cell's centre as soon as Col and Row are bound.
+%
+%   @error type_error(cell, Cell) when Cell is not a cell(_, _) term.
+
+point_to_cell_position(X, Y, Cell) :-
+    (   var(Cell)
+    ->  Cell = cell(C, R)
+    ;   Cell = cell(C, R)
+    ->  true
+    ;   must_be(cell, Cell)
+    ),
+    grid_size(Cols, Rows),
+    C in 1..Cols,
+    R in 1..Rows,
+    (   number(X), number(Y)
+    ->  point_cell(X, Y, C0, R0),
+        C = C0,
+        R = R0
+    ;   when(ground(C-R), cell_center(cell(C, R), X, Y))
+    ).
+
+:- multifile error:has_type/2.
+error:has_type(cell, cell(C, R)) :-
+    (   var(C) ; integer(C) ),
+    (   var(R) ; integer(R) ),
+    !.
+
+point_cell(X, Y, C, R) :-
+    geo(length, L),
+    geo(width, W),
+    grid_size(Cols, Rows),
+    cell_size(CW, CH),
+    C is max(1, min(Cols, floor((X + L/2)/CW) + 1)),
+    R is max(1, min(Rows, floor((Y + W/2)/CH) + 1)).
+
+%!  cell_center(+Cell, -X:float, -Y:float) is det.
+%
+%   The centre of Cell in the team frame.
+%
+%   @error domain_error(grid_cell, Cell) when Cell is outside the grid.
+
+cell_center(cell(C, R), X, Y) :-
+    grid_size(Cols, Rows),
+    (   integer(C), integer(R), between(1, Cols, C), between(1, Rows, R)
+    ->  true
+    ;   domain_error(grid_cell, cell(C, R))
+    ),
+    geo(length, L),
+    geo(width, W),
+    cell_size(CW, CH),
+    X is (C - 0.5)*CW - L/2,
+    Y is (R - 0.5)*CH - W/2.
+
+%!  neighbor(?Cell, ?Cell1) is nondet.
+%
+%   Cell1 is one of the (up to) eight cells around Cell inside the grid:
+%   one `move` of the planner. Enumerates Cell1 when Cell is bound, and
+%   every pair when neither is.
+
+neighbor(cell(C, R), cell(C1, R1)) :-
+    grid_size(Cols, Rows),
+    (   integer(C), integer(R)
+    ->  true
+    ;   integer(C1), integer(R1)
+    ->  true
+    ;   between(1, Cols, C),
+        between(1, Rows, R)
+    ),
+    (   integer(C)
+    ->  member(DC-DR, [1-0, 1-1, 0-1, -1-1, -1-0, -1 - -1, 0 - -1, 1 - -1]),
+        C1 is C + DC,
+        R1 is R + DR,
+        between(1, Cols, C1),
+        between(1, Rows, R1)
+    ;   neighbor(cell(C1, R1), cell(C, R))
+    ).
+
+%!  cell_distance(+Cell0, +Cell1, -Moves:int) is det.
+%
+%   The number of moves between two cells (king moves: Chebyshev).
+
+cell_distance(cell(C0, R0), cell(C1, R1), D) :-
+    D is max(abs(C1 - C0), abs(R1 - R0)).
+
+%!  point_distance(+X0, +Y0, +X1, +Y1, -Metres:float) is det.
+
+point_distance(X0, Y0, X1, Y1, D) :-
+    D is sqrt((X1 - X0)**2 + (Y1 - Y0)**2).
+
+%!  cell_in_own_field(?Cell) is semidet.
+%
+%   Cell lies in the team's own half (the half it defends). Enumerates
+%   the own half's cells when Cell is unbound.
+
+cell_in_own_field(cell(C, R)) :-
+    grid_size(Cols, Rows),
+    Half is Cols // 2,
+    C in 1..Half,
+    R in 1..Rows,
+    (   ground(C-R)
+    ->  true
+    ;   label([C, R])
+    ).
+
+%!  centro_arco_propio(-Cell, -Point) is det.
+%
+%   The own goal's centre: Point = point(X, Y) the middle of the own
+%   goal line, Cell the grid cell in front of it (where a goalkeeper
+%   or a defender waits, the paper's Example 1).
+
+centro_arco_propio(cell(1, R), point(X, 0.0)) :-
+    geo(length, L),
+    X is -L/2,
+    middle_row(R).
+
+%!  centro_arco_contrario(-Cell, -Point) is det.
+%
+%   The opponent goal's centre and the cell in front of it.
+
+centro_arco_contrario(cell(Cols, R), point(X, 0.0)) :-
+    geo(length, L),
+    grid_size(Cols, _),
+    X is L/2,
+    middle_row(R).
+
+middle_row(R) :-
+    grid_size(_, Rows),
+    R is (Rows + 1) // 2.
+
+%!  in_own_penalty_area(+X, +Y) is semidet.
+%
+%   The point lies in the own penalty area (team frame).
+
+in_own_penalty_area(X, Y) :-
+    geo(length, L),
+    geo(penalty_area_depth_m, D),
+    geo(penalty_area_width_m, PW),
+    X =< -L/2 + D,
+    abs(Y) =< PW/2.
+
+%!  clamp_to_field(+X0, +Y0, -X, -Y) is det.
+%
+%   The nearest point to (X0, Y0) at least half a robot inside the walls.
+
+clamp_to_field(X0, Y0, X, Y) :-
+    geo(length, L),
+    geo(width, W),
+    geo(robot_size_m, S),
+    MX is L/2 - S*0.6,
+    MY is W/2 - S*0.6,
+    X is max(-MX, min(MX, X0)),
+    Y is max(-MY, min(MY, Y0)).
+
+:- initialization(field_grid_configure(_{league:middle, length_m:2.2,
+                                         width_m:1.8})).
