@@ -1,0 +1,344 @@
+:- module(actions,
+          [ execute_action/3,           % +Intention, +World, -Wheels
+            drive_to/5,                 % +World, +Robot, +Point, +Options, -Wheels
+            approach_ball/5,            % +World, +Robot, +Target, +Options, -Wheels
+            shot_target/3,              % +World, +Robot, -Point
+            ball_lead/3,                % +World, +Robot, -Point
+            max_speed/1,                % -MetresPerSecond
+            normalize_angle/2           % +Angle0, -Angle
+          ]).
+:- encoding(utf8).
+:- use_module(library(lists), [member/2, min_list/2]).
+:- use_module(library(option), [option/2, option/3]).
+:- use_module(library(error), [domain_error/2]).
+:- use_module(field_grid, [cell_center/3, field_geometry/2, clamp_to_field/4,
+                           centro_arco_contrario/2]).
+:- use_module(perceptions, [team_robot/3]).
+
+/** <module> Actions: intentions turned into wheel speeds
+
+execute_action/3 is the paper's last step of the controller cycle: an
+intention (an action of the soccer domain chosen by a planner, or a
+reactive behaviour) becomes the left and right wheel speeds, in m/s, of
+one differential-drive robot. Everything is in the team frame (see
+field_grid.pl); wheel speeds are the same in any frame, so the command
+goes to the simulator unchanged.
+
+The navigation primitives:
+
+    * drive_to/5: go to a point with heading control, forwards or (for
+      plain travel) backwards, slowing down near the point, stepping
+      around team-mates and opponents in the way;
+    * approach_ball/5: get behind the ball on the line from the target
+      through the ball, going around the ball when on its wrong side,
+      then push through it: carrying, dribbling and kicking are this
+      primitive with more or less speed.
+
+No input gives an arithmetic error: every division is by a constant or
+by a distance checked to be positive, and the speeds are scaled, never
+divided, to stay within the wheel limit (the original divided by zero
+when the robot was aligned with its target and when both wheels had the
+same speed).
+*/
+
+%!  max_speed(-Speed:float) is det.
+%
+%   The wheel speed limit of the configured field (m/s).
+
+max_speed(V) :-
+    geo(max_wheel_speed_mps, 1.2, V).
+
+geo(Key, Default, V) :-
+    (   field_geometry(Key, V0)
+    ->  V = V0
+    ;   V = Default
+    ).
+
+%!  execute_action(+Intention, +World, -Wheels) is det.
+%
+%   Wheels = wheels(Left, Right) for the robot the Intention names.
+%   Intentions: the soccer domain's actions (representation.pl:
+%   move(Name, From, To), grab(Name, BallCell, Behind), carry(Name, From,
+%   To), kick(Name, Cell, goal), pass(Name, From, Mate), block(Name,
+%   Cell)), and the behaviours reactive.pl uses: goto(Name, X, Y),
+%   goto_facing(Name, X, Y, FX, FY), push_ball(Name, TX, TY, Speed),
+%   shoot(Name), stop(Name). An intention for a robot that is not in the
+%   world stops it (wheels(0.0, 0.0)).
+%
+%   @error domain_error(intention, I) for an unknown intention.
+
+execute_action(Intention, World, Wheels) :-
+    arg(1, Intention, Name),
+    (   team_robot(World, Name, Robot)
+    ->  intention_wheels(Intention, World, Robot, Wheels)
+    ;   Wheels = wheels(0.0, 0.0)
+    ).
+
+intention_wheels(move(_, _, To), World, Robot, W) :-
+    !,
+    cell_center(To, X, Y),
+    drive_to(World, Robot, point(X, Y), [slow_radius(0.05)], W).
+intention_wheels(grab(_, _, _), World, Robot, W) :-
+    !,
+    shot_target(World, Robot, T),
+    max_speed(V),
+    Speed is 0.8*V,
+    approach_ball(World, Robot, T, [speed(Speed)], W).
+intention_wheels(carry(_, _, To), World, Robot, W) :-
+    !,
+    cell_center(To, X, Y),
+    max_speed(V),
+    Speed is 0.75*V,
+    approach_ball(World, Robot, point(X, Y), [speed(Speed)], W).
+intention_wheels(kick(_, _, goal), World, Robot, W) :-
+    !,
+    intention_wheels(shoot(_), World, Robot, W).
+intention_wheels(pass(_, _, Mate), World, Robot, W) :-
+    !,
+    (   team_robot(World, Mate, robot(_, _, MX, MY, _, MVX, MVY, _))
+    ->  PX is MX + 0.3*MVX,
+        PY is MY + 0.3*MVY,
+        max_speed(V),
+        approach_ball(World, Robot, point(PX, PY), [speed(V)], W)
+    ;   intention_wheels(shoot(_), World, Robot, W)
+    ).
+intention_wheels(block(_, Cell), World, Robot, W) :-
+    !,
+    cell_center(Cell, X, Y),
+    World.ball = ball(BX, BY, _, _),
+    intention_wheels(goto_facing(_, X, Y, BX, BY), World, Robot, W).
+intention_wheels(goto(_, X, Y), World, Robot, W) :-
+    !,
+    drive_to(World, Robot, point(X, Y), [], W).
+intention_wheels(goto_facing(_, X, Y, FX, FY), World, Robot, W) :-
+    !,
+    Robot = robot(_, _, RX, RY, Th, _, _, _),
+    (   (X - RX)**2 + (Y - RY)**2 < 0.03**2
+    ->  Want is atan2(FY - RY, FX - RX),
+        face(Th, Want, W)
+    ;   drive_to(World, Robot, point(X, Y), [], W)
+    ).
+intention_wheels(push_ball(_, TX, TY, Speed), World, Robot, W) :-
+    !,
+    approach_ball(World, Robot, point(TX, TY), [speed(Speed)], W).
+intention_wheels(shoot(_), World, Robot, W) :-
+    !,
+    shot_target(World, Robot, T),
+    max_speed(V),
+    approach_ball(World, Robot, T, [speed(V)], W).
+intention_wheels(stop(_), _, _, wheels(0.0, 0.0)) :-
+    !.
+intention_wheels(I, _, _, _) :-
+    domain_error(intention, I).
+
+%   Turn in place (bidirectionally: a cube has two usable faces for
+%   blocking) towards heading Want.
+face(Th, Want, wheels(L, R)) :-
+    normalize_angle(Want - Th, A0),
+    (   abs(A0) > pi/2
+    ->  normalize_angle(A0 - pi, A)
+    ;   A = A0
+    ),
+    wheels_for(0.0, 10.0*A, L, R).
+
+%!  drive_to(+World, +Robot, +Point, +Options, -Wheels) is det.
+%
+%   Wheel speeds that take Robot to Point = point(X, Y). Options:
+%   speed(V) cruise speed (default the limit), slow_radius(M) distance
+%   at which it starts slowing down (default 0.15 m), reverse(Bool)
+%   whether it may drive backwards (default true), avoid(Bool) steer
+%   around other robots (default true).
+
+drive_to(World, Robot, point(TX0, TY0), Options, Wheels) :-
+    Robot = robot(Name, _, X, Y, Th, _, _, _),
+    clamp_to_field(TX0, TY0, TX1, TY1),
+    (   option(avoid(false), Options)
+    ->  TX = TX1, TY = TY1
+    ;   avoid_obstacles(World, Name, X, Y, TX1, TY1, TX, TY)
+    ),
+    max_speed(VMax),
+    option(speed(V0), Options, VMax),
+    option(slow_radius(SR), Options, 0.15),
+    DX is TX - X,
+    DY is TY - Y,
+    D is sqrt(DX*DX + DY*DY),
+    (   D < 0.01
+    ->  Wheels = wheels(0.0, 0.0)
+    ;   normalize_angle(atan2(DY, DX) - Th, A0),
+        (   option(reverse(false), Options)
+        ->  Dir = 1.0, A = A0
+        ;   abs(A0) > pi/2 + 0.3
+        ->  Dir = -1.0,
+            normalize_angle(A0 - pi, A)
+        ;   Dir = 1.0, A = A0
+        ),
+        Slow is min(1.0, D/max(SR, 0.01)),
+        Align is max(0.0, cos(A))**2,
+        V is Dir*V0*Slow*Align,
+        Omega is 8.0*A,
+        wheels_for(V, Omega, L, R),
+        Wheels = wheels(L, R)
+    ).
+
+%   Linear and angular speed to wheel speeds within the limit; turning
+%   keeps priority: the pair is scaled down together, never divided by a
+%   difference of speeds.
+wheels_for(V, Omega, L, R) :-
+    geo(wheel_track_m, 0.065, Track),
+    max_speed(VMax),
+    Turn0 is Omega*Track/2,
+    Turn is max(-VMax, min(VMax, Turn0)),
+    Room is VMax - abs(Turn),
+    Lin is max(-Room, min(Room, V)),
+    L is float(Lin - Turn),
+    R is float(Lin + Turn).
+
+%   Steer around the nearest robot standing within a corridor on the way
+%   to the target, passing it on the side away from it.
+avoid_obstacles(World, Name, X, Y, TX, TY, AX, AY) :-
+    DX is TX - X,
+    DY is TY - Y,
+    D is sqrt(DX*DX + DY*DY),
+    (   D > 0.05,
+        UX is DX/D, UY is DY/D,
+        findall(Along-Side,
+                ( team_robot(World, Other, robot(Other, _, OX, OY, _, _, _, _)),
+                  Other \== Name,
+                  Along is (OX - X)*UX + (OY - Y)*UY,
+                  Along > 0.0,
+                  Along < min(D, 0.35),
+                  Lat is -(OX - X)*UY + (OY - Y)*UX,
+                  abs(Lat) < 0.1,
+                  (   Lat >= 0
+                  ->  Side = -1.0
+                  ;   Side = 1.0
+                  )
+                ),
+                Obstacles),
+        msort(Obstacles, [Along-Side|_])
+    ->  Off is 0.13*Side,
+        WX is X + UX*Along - UY*Off,
+        WY is Y + UY*Along + UX*Off,
+        clamp_to_field(WX, WY, AX, AY)
+    ;   AX = TX,
+        AY = TY
+    ).
+
+%!  approach_ball(+World, +Robot, +Target, +Options, -Wheels) is det.
+%
+%   Wheel speeds that bring Robot behind the ball on the line from
+%   Target = point(X, Y) through the ball and then push the ball towards
+%   Target at speed(V) (option; default the limit). A robot on the wrong
+%   side of the ball goes around it rather than through it.
+
+approach_ball(World, Robot, point(GX, GY), Options, Wheels) :-
+    Robot = robot(_, _, X, Y, Th, _, _, _),
+    max_speed(VMax),
+    option(speed(Speed), Options, VMax),
+    ball_lead(World, Robot, point(PX, PY)),
+    DGX is GX - PX,
+    DGY is GY - PY,
+    DG is sqrt(DGX*DGX + DGY*DGY),
+    (   DG > 0.01
+    ->  UX is DGX/DG, UY is DGY/DG
+    ;   UX = 1.0, UY = 0.0
+    ),
+    Along is (X - PX)*UX + (Y - PY)*UY,
+    Lat is -(X - PX)*UY + (Y - PY)*UX,
+    normalize_angle(atan2(UY, UX) - Th, HeadErr),
+    Behind = 0.075,
+    (   Along < -0.02,
+        abs(Lat) < 0.025 + 0.15*abs(Along),
+        abs(HeadErr) < 0.6
+    ->  % behind the ball and facing the target: push through it
+        AimX is PX + UX*0.25,
+        AimY is PY + UY*0.25,
+        drive_to(World, Robot, point(AimX, AimY),
+                 [speed(Speed), reverse(false), avoid(false),
+                  slow_radius(0.0)], Wheels)
+    ;   Along > -0.06
+    ->  % beside or ahead of the ball: go around it on the near side
+        (   Lat >= 0
+        ->  S = 1.0
+        ;   S = -1.0
+        ),
+        WX is PX - UX*0.10 - UY*S*0.11,
+        WY is PY - UY*0.10 + UX*S*0.11,
+        drive_to(World, Robot, point(WX, WY),
+                 [slow_radius(0.0), avoid(false)], Wheels)
+    ;   % behind but off the line: aim at a point on the line, further
+        % back the further off the line, so the robot arrives aligned
+        Back is Behind + 0.6*abs(Lat),
+        BX is PX - UX*Back,
+        BY is PY - UY*Back,
+        drive_to(World, Robot, point(BX, BY),
+                 [slow_radius(0.0), reverse(false)], Wheels)
+    ).
+
+%!  ball_lead(+World, +Robot, -Point) is det.
+%
+%   Where the ball will be when Robot can reach it: the ball's position
+%   advanced along its velocity for the time the trip takes at a
+%   typical speed (at most half a second), kept inside the field.
+
+ball_lead(World, robot(_, _, X, Y, _, _, _, _), point(PX, PY)) :-
+    World.ball = ball(BX, BY, VX, VY),
+    D is sqrt((BX - X)**2 + (BY - Y)**2),
+    T is min(0.5, D/0.9),
+    PX0 is BX + VX*T,
+    PY0 is BY + VY*T,
+    clamp_to_field(PX0, PY0, PX, PY).
+
+%!  shot_target(+World, +Robot, -Point) is det.
+%
+%   The point of the opponent goal mouth to shoot at: of three aim
+%   points across the goal, the one farthest from every opponent's line
+%   of defence (its distance to the segment ball -> aim point).
+
+shot_target(World, _Robot, point(GX, AY)) :-
+    centro_arco_contrario(_, point(GX, GY)),
+    geo(goal_width_m, 0.4, GW),
+    World.ball = ball(BX, BY, _, _),
+    Off is GW*0.3,
+    findall(Clear-Yi,
+            ( member(K, [0.0, 1.0, -1.0]),
+              Yi is GY + K*Off,
+              clearance(World, BX, BY, GX, Yi, Clear)
+            ),
+            Cands),
+    msort(Cands, Sorted),
+    last_pair(Sorted, _-AY).
+
+last_pair([P], P) :- !.
+last_pair([_|Ps], P) :-
+    last_pair(Ps, P).
+
+clearance(World, BX, BY, GX, GY, Clear) :-
+    findall(D,
+            ( member(robot(_, _, OX, OY, _, _, _, _), World.opps),
+              segment_distance(BX, BY, GX, GY, OX, OY, D)
+            ),
+            Ds),
+    (   Ds == []
+    ->  Clear = 10.0
+    ;   min_list(Ds, Clear0),
+        Clear is min(10.0, Clear0)
+    ).
+
+segment_distance(AX, AY, BX, BY, PX, PY, D) :-
+    VX is BX - AX,
+    VY is BY - AY,
+    L2 is VX*VX + VY*VY,
+    (   L2 > 1.0e-9
+    ->  T is max(0.0, min(1.0, ((PX - AX)*VX + (PY - AY)*VY)/L2))
+    ;   T = 0.0
+    ),
+    D is sqrt((AX + T*VX - PX)**2 + (AY + T*VY - PY)**2).
+
+%!  normalize_angle(+Angle0, -Angle) is det.
+%
+%   Angle0 (an evaluable expression, radians) brought into (-pi, pi].
+
+normalize_angle(A0, A) :-
+    A1 is A0,
+    A is atan2(sin(A1), cos(A1)).

@@ -1,0 +1,101 @@
+:- encoding(utf8).
+:- use_module('../pl/actions').
+:- use_module('../pl/field_grid').
+
+:- begin_tests(actions, [setup(field_grid_configure(_{length_m:2.2, width_m:1.8}))]).
+
+world(robot(N, I, X, Y, Th), Ball, Opps,
+      world{seq:1, t:0.0, mode:play, kickoff:none, score:0-0, events:[],
+            ball:Ball, mates:[robot(N, I, X, Y, Th, 0.0, 0.0, 0.0)], opps:Opps}).
+
+within_limits(wheels(L, R)) :-
+    max_speed(V),
+    float(L), float(R),
+    abs(L) =< V + 1.0e-9,
+    abs(R) =< V + 1.0e-9.
+
+test(turns_left_towards_a_target_on_its_left) :-
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.5, 0.5, 0.0, 0.0), [], W),
+    execute_action(goto(kula, 0.0, 0.5), W, wheels(L, R)),
+    assertion(R > L).
+
+test(turns_right_towards_a_target_on_its_right) :-
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.5, 0.5, 0.0, 0.0), [], W),
+    execute_action(goto(kula, 0.3, -0.3), W, wheels(L, R)),
+    assertion(L > R).
+
+test(drives_straight_at_a_target_ahead) :-
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.5, 0.5, 0.0, 0.0), [], W),
+    execute_action(goto(kula, 0.6, 0.0), W, wheels(L, R)),
+    assertion(L > 0.5),
+    assertion(abs(L - R) < 1.0e-9).
+
+test(backs_up_to_a_target_behind) :-
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.5, 0.5, 0.0, 0.0), [], W),
+    execute_action(goto(kula, -0.6, 0.0), W, wheels(L, R)),
+    assertion(L < -0.5),
+    assertion(abs(L - R) < 1.0e-9).
+
+test(stops_at_the_target) :-
+    world(robot(kula, 2, 0.2, 0.1, 1.0), ball(0.5, 0.5, 0.0, 0.0), [], W),
+    execute_action(goto(kula, 0.2, 0.1), W, Wh),
+    assertion(Wh == wheels(0.0, 0.0)).
+
+test(pushes_the_ball_towards_goal_when_behind_it) :-
+    world(robot(kula, 2, 0.4, 0.0, 0.0), ball(0.48, 0.0, 0.0, 0.0), [], W),
+    execute_action(kick(kula, cell(20, 12), goal), W, wheels(L, R)),
+    assertion(L > 0.5),
+    assertion(R > 0.5).
+
+test(goes_around_a_ball_it_is_in_front_of) :-
+    % robot between the ball and the opponent goal, facing the goal:
+    % it must not drive forward towards the goal (would not touch the
+    % ball) nor straight back through the ball towards its own goal.
+    world(robot(kula, 2, 0.6, 0.0, 0.0), ball(0.5, 0.0, 0.0, 0.0), [], W),
+    execute_action(grab(kula, cell(20, 12), cell(19, 12)), W, wheels(L, R)),
+    assertion(L \=@= R).
+
+test(steers_around_an_opponent_in_the_way) :-
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.9, 0.5, 0.0, 0.0),
+          [robot(opp(0), 0, 0.2, 0.01, 0.0, 0.0, 0.0, 0.0)], W),
+    execute_action(goto(kula, 0.6, 0.0), W, wheels(L, R)),
+    assertion(L > R).          % the opponent is slightly left: turn right
+
+test(unknown_robot_stops) :-
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.5, 0.5, 0.0, 0.0), [], W),
+    execute_action(goto(epu, 0.0, 0.5), W, Wh),
+    assertion(Wh == wheels(0.0, 0.0)).
+
+test(unknown_intention, [error(domain_error(intention, dance(kula)))]) :-
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.5, 0.5, 0.0, 0.0), [], W),
+    execute_action(dance(kula), W, _).
+
+%   The original divided by zero when aligned and when both wheels had
+%   the same speed: no input on this grid may raise, every output is
+%   within the limit.
+test(no_arithmetic_error_and_within_limits_on_a_grid) :-
+    Coords = [-1.2, -0.5, 0.0, 0.03, 0.5, 1.2],
+    Angles = [-3.14159, -1.5, 0.0, 0.7, 3.14159],
+    Intentions = [goto(kula, TX, TY), grab(kula, c, c), shoot(kula),
+                  push_ball(kula, TX, TY, 0.7), goto_facing(kula, TX, TY, 0.0, 0.0),
+                  carry(kula, cell(3, 3), cell(20, 12)), kick(kula, c, goal),
+                  move(kula, cell(1, 1), cell(28, 23)), block(kula, cell(5, 5)),
+                  pass(kula, c, epu), stop(kula)],
+    forall(( member(X, Coords), member(Y, [-0.9, 0.0, 0.9]),
+             member(Th, Angles),
+             member(BX-BY, [0.0-0.0, X-Y, 1.2-0.9]),
+             member(TX-TY, [X-Y, 0.0-0.0, 1.1-0.0]),
+             member(I0, Intentions)   % TX, TY bound above
+           ),
+           (   world(robot(kula, 2, X, Y, Th), ball(BX, BY, 0.3, -0.2), [], W),
+               execute_action(I0, W, Wh),
+               assertion(within_limits(Wh))
+           )).
+
+test(normalize_angle) :-
+    normalize_angle(3*pi, A),
+    assertion(abs(A - pi) < 1.0e-9),
+    normalize_angle(-0.5, B),
+    assertion(abs(B + 0.5) < 1.0e-9).
+
+:- end_tests(actions).
