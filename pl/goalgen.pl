@@ -1,0 +1,237 @@
+:- module(goalgen,
+          [ get_desire_for_player/3,    % +Name, +Role, -Goal
+            desire_for_player/4,        % +Beliefs, +Name, +Role, -Goal
+            team_roles/4,               % +Beliefs, +Players, +Chaser0, -Roles
+            team_desires/5,             % +Beliefs, +Players, +Chaser0, -Desires, -Chaser
+            behind_ball/2               % +Beliefs, +Name
+          ]).
+:- encoding(utf8).
+:- use_module(library(lists), [member/2, append/2]).
+:- use_module(library(apply), [maplist/3, exclude/3]).
+:- use_module(field_grid, [grid_size/2, cell_in_own_field/1, cell_distance/3,
+                           centro_arco_propio/2]).
+:- use_module(perceptions, [get_perceptions/1]).
+
+/** <module> The goal generator: one consistent desire per player
+
+The paper leaves the goals of its deliberating robot to a hand-written
+list and names a good goal generator as the future work on which a
+deliberative team beating a reactive one depends. This module is that
+generator. It reads only the planner's beliefs (perceptions.pl:
+waiting_at/2 in cells, carrying/2), so what it decides is what the
+planner can reason about.
+
+Two levels:
+
+    * team_roles/4 gives every field player a tactical role for this
+      perception, consistently: exactly one `chaser` (the player that
+      reaches the ball soonest from behind, the current chaser kept
+      unless another is clearly better, so two players never chase the
+      same ball), one `support` ahead of the play for the rebound or the
+      through ball, and `defender(K)` for the rest (never attacking while
+      defending). The goalkeeper stays reactive, as in the paper.
+    * get_desire_for_player/3 (the paper's name, Example 1 and its
+      attacking counterpart) gives the goal of one player in its role:
+        - chaser, ball in the own field: carrying(Name, ball) when
+          behind the ball, else waiting_at(Name, Cell) at a cell
+          between the ball and the own goal (it gets behind the ball
+          first);
+        - chaser carrying the ball: in_goal(ball) (carry it into
+          shooting range and kick);
+        - chaser, ball in the opponent field: carrying(Name, ball);
+        - defender, ball in the own field and not behind it: the
+          paper's waiting_at(Name, Cell) at the own goal centre (K = 1)
+          or on the line from the ball to the goal, blocking the shot
+          (K = 0); ball in the opponent field: cover cells on that line
+          near the centre;
+        - support: waiting_at(Name, Cell) a few cells ahead of the ball
+          on the side with more room.
+*/
+
+%!  get_desire_for_player(+Name, +Role, -Goal) is semidet.
+%
+%   Goal for player Name in tactical Role on the newest beliefs of the
+%   calling thread (perceptions:get_perceptions/1). Fails when the
+%   beliefs do not place Name or the ball, or when Role is
+%   `goalkeeper` (reactive).
+
+get_desire_for_player(Name, Role, Goal) :-
+    get_perceptions(Beliefs),
+    desire_for_player(Beliefs, Name, Role, Goal).
+
+%!  desire_for_player(+Beliefs, +Name, +Role, -Goal) is semidet.
+%
+%   As get_desire_for_player/3 on the given Beliefs.
+
+desire_for_player(Beliefs, Name, Role, Goal) :-
+    Role \== goalkeeper,
+    memberchk(waiting_at(ball, BallCell), Beliefs),
+    memberchk(waiting_at(Name, _), Beliefs),
+    desire(Role, Beliefs, Name, BallCell, Goal).
+
+desire(chaser, Beliefs, Name, _, in_goal(ball)) :-
+    memberchk(carrying(Name, ball), Beliefs),
+    !.
+desire(chaser, Beliefs, Name, BallCell, Goal) :-
+    !,
+    (   cell_in_own_field(BallCell),
+        \+ behind_ball(Beliefs, Name)
+    ->  retreat_cell(BallCell, Cell),
+        Goal = waiting_at(Name, Cell)
+    ;   Goal = carrying(Name, ball)
+    ).
+desire(defender(K), Beliefs, Name, BallCell, waiting_at(Name, Cell)) :-
+    !,
+    (   cell_in_own_field(BallCell),
+        \+ behind_ball(Beliefs, Name),
+        K >= 1
+    ->  centro_arco_propio(Cell, _)
+    ;   cell_in_own_field(BallCell)
+    ->  block_cell(BallCell, 0.35, Cell0),
+        spread(K, Cell0, Cell)
+    ;   block_cell(BallCell, 0.45, Cell0),
+        spread(K, Cell0, Cell)
+    ).
+desire(support, _, Name, BallCell, waiting_at(Name, Cell)) :-
+    support_cell(BallCell, Cell).
+
+%!  behind_ball(+Beliefs, +Name) is semidet.
+%
+%   Player Name is behind the ball: nearer the own goal line than the
+%   ball, so it can push the ball towards the opponent goal.
+
+behind_ball(Beliefs, Name) :-
+    memberchk(waiting_at(ball, cell(BC, _)), Beliefs),
+    memberchk(waiting_at(Name, cell(C, _)), Beliefs),
+    C < BC.
+
+%   A cell two columns goal-side of the ball, on its way back to the
+%   own goal centre.
+retreat_cell(cell(BC, BR), cell(C, R)) :-
+    centro_arco_propio(cell(_, GR), _),
+    C is max(1, BC - 2),
+    R is BR + sign(GR - BR)*min(1, abs(GR - BR)).
+
+%   The cell at fraction F of the way from the own goal centre to the
+%   ball: where a defender stands in the line of a shot.
+block_cell(cell(BC, BR), F, cell(C, R)) :-
+    centro_arco_propio(cell(GC, GR), _),
+    C is max(GC + 1, round(GC + (BC - GC)*F)),
+    R is round(GR + (BR - GR)*F).
+
+%   Two defenders on the same line stand apart.
+spread(K, cell(C, R0), cell(C, R)) :-
+    grid_size(_, Rows),
+    (   K =:= 0
+    ->  R = R0
+    ;   R1 is R0 + 3*(K mod 2)*2 - 3,
+        R is max(1, min(Rows, R1))
+    ).
+
+%   Ahead of the ball, on the side of the field with more room.
+support_cell(cell(BC, BR), cell(C, R)) :-
+    grid_size(Cols, Rows),
+    Mid is (Rows + 1) // 2,
+    C is max(Cols // 2 + 2, min(Cols - 4, BC + 5)),
+    (   BR >= Mid
+    ->  R is max(3, BR - 7)
+    ;   R is min(Rows - 2, BR + 7)
+    ).
+
+%!  team_roles(+Beliefs, +Players, +Chaser0, -Roles) is det.
+%
+%   Roles is a list Name-Role for Players, a list Name-BaseRole of the
+%   team's players with their base role (reactive:role/3: goalkeeper,
+%   defender(K), attacker(K)). Chaser0 is the previous chaser (or
+%   `none`), kept while no one is clearly better placed.
+
+team_roles(Beliefs, Players, Chaser0, Roles) :-
+    memberchk(waiting_at(ball, BallCell), Beliefs),
+    !,
+    exclude(is_goalkeeper, Players, Field),
+    findall(Cost-Name,
+            ( member(Name-Base, Field),
+              chase_cost(Beliefs, BallCell, Name, Base, Chaser0, Cost)
+            ),
+            Costs),
+    (   msort(Costs, [_-Chaser|_])
+    ->  true
+    ;   Chaser = none
+    ),
+    findall(N-B, ( member(N-B, Field), N \== Chaser ), Others),
+    findall(N, member(N-attacker(_), Others), Attackers),
+    findall(N, member(N-defender(_), Others), Defenders),
+    (   Attackers = [Support|MoreAttackers]
+    ->  SupportRoles = [Support-support],
+        append(Defenders, MoreAttackers, Backs)
+    ;   SupportRoles = [],
+        Backs = Defenders
+    ),
+    numbered_defenders(Backs, 0, BackRoles),
+    findall(N-goalkeeper, member(N-goalkeeper, Players), Keepers),
+    (   Chaser == none
+    ->  ChaserRoles = []
+    ;   ChaserRoles = [Chaser-chaser]
+    ),
+    append([Keepers, ChaserRoles, SupportRoles, BackRoles], Roles).
+team_roles(_, Players, _, Roles) :-
+    maplist(base_role, Players, Roles).
+
+base_role(Name-goalkeeper, Name-goalkeeper) :- !.
+base_role(Name-_, Name-defender(0)).
+
+is_goalkeeper(_-goalkeeper).
+
+numbered_defenders([], _, []).
+numbered_defenders([N|Ns], K, [N-defender(K)|Rs]) :-
+    K1 is K + 1,
+    numbered_defenders(Ns, K1, Rs).
+
+%   Moves to the ball, more when the player must first get around it,
+%   a bias by base role (attackers take balls in the opponent field,
+%   defenders in their own), and a bonus that keeps the current chaser.
+chase_cost(Beliefs, BallCell, Name, Base, Chaser0, Cost) :-
+    memberchk(waiting_at(Name, Cell), Beliefs),
+    (   memberchk(carrying(Name, ball), Beliefs)
+    ->  Cost = -100
+    ;   cell_distance(Cell, BallCell, D),
+        (   behind_ball(Beliefs, Name)
+        ->  Around = 0
+        ;   Around = 5
+        ),
+        role_bias(Base, BallCell, Bias),
+        (   Name == Chaser0
+        ->  Keep = -3
+        ;   Keep = 0
+        ),
+        Cost is D + Around + Bias + Keep
+    ).
+
+role_bias(attacker(_), BallCell, B) :-
+    (   cell_in_own_field(BallCell)
+    ->  B = 3
+    ;   B = 0
+    ).
+role_bias(defender(_), BallCell, B) :-
+    (   cell_in_own_field(BallCell)
+    ->  B = 0
+    ;   B = 4
+    ).
+
+%!  team_desires(+Beliefs, +Players, +Chaser0, -Desires, -Chaser) is det.
+%
+%   Desires is a list Name-Goal for every player that has one (the
+%   goalkeeper has none: it plays reactive) under team_roles/4; Chaser
+%   is the chaser chosen (or `none`), to pass back as Chaser0 next time.
+
+team_desires(Beliefs, Players, Chaser0, Desires, Chaser) :-
+    team_roles(Beliefs, Players, Chaser0, Roles),
+    (   memberchk(C-chaser, Roles)
+    ->  Chaser = C
+    ;   Chaser = none
+    ),
+    findall(Name-Goal,
+            ( member(Name-Role, Roles),
+              desire_for_player(Beliefs, Name, Role, Goal)
+            ),
+            Desires).

@@ -1,0 +1,100 @@
+:- encoding(utf8).
+:- use_module('../pl/goalgen').
+:- use_module('../pl/field_grid').
+
+:- begin_tests(goalgen, [setup(field_grid_configure(_{length_m:2.2, width_m:1.8}))]).
+
+players(['kiñe'-goalkeeper, epu-defender(0), kula-defender(1),
+         meli-attacker(0), kechu-attacker(1)]).
+
+% Example 1, ball in the own field, player behind it: carry the ball.
+test(example1_behind_ball_in_own_field) :-
+    B = [waiting_at(ball, cell(8, 10)), waiting_at(epu, cell(5, 10))],
+    desire_for_player(B, epu, chaser, G),
+    assertion(G == carrying(epu, ball)).
+
+% Example 1, ball in the own field, player not behind it: a defender goes
+% to the own goal centre.
+test(example1_not_behind_defender_to_own_goal_centre) :-
+    B = [waiting_at(ball, cell(8, 10)), waiting_at(kula, cell(11, 4))],
+    desire_for_player(B, kula, defender(1), G),
+    centro_arco_propio(C, _),
+    assertion(G == waiting_at(kula, C)).
+
+% The chaser not behind the ball gets goal-side of it first.
+test(chaser_not_behind_gets_behind_first) :-
+    B = [waiting_at(ball, cell(8, 10)), waiting_at(epu, cell(11, 10))],
+    desire_for_player(B, epu, chaser, waiting_at(epu, cell(C, _))),
+    assertion(C < 8).
+
+test(attacking_chaser_carrying_shoots) :-
+    B = [waiting_at(ball, cell(20, 10)), waiting_at(meli, cell(19, 10)),
+         carrying(meli, ball)],
+    desire_for_player(B, meli, chaser, G),
+    assertion(G == in_goal(ball)).
+
+test(attacking_chaser_goes_for_the_ball) :-
+    B = [waiting_at(ball, cell(20, 10)), waiting_at(meli, cell(24, 3))],
+    desire_for_player(B, meli, chaser, G),
+    assertion(G == carrying(meli, ball)).
+
+test(support_ahead_of_the_ball) :-
+    B = [waiting_at(ball, cell(16, 5)), waiting_at(kechu, cell(12, 3))],
+    desire_for_player(B, kechu, support, waiting_at(kechu, cell(C, R))),
+    assertion(C > 16),
+    assertion(R > 5).
+
+test(defender_blocks_the_line_to_own_goal) :-
+    B = [waiting_at(ball, cell(10, 20)), waiting_at(epu, cell(3, 12))],
+    desire_for_player(B, epu, defender(0), waiting_at(epu, cell(C, R))),
+    assertion(C > 1), assertion(C < 10),
+    assertion(R > 12), assertion(R < 20).
+
+test(goalkeeper_has_no_desire, [fail]) :-
+    B = [waiting_at(ball, cell(10, 20)), waiting_at('kiñe', cell(1, 12))],
+    desire_for_player(B, 'kiñe', goalkeeper, _).
+
+test(one_chaser_one_support_rest_defend) :-
+    players(Ps),
+    B = [waiting_at(ball, cell(18, 12)), waiting_at('kiñe', cell(1, 12)),
+         waiting_at(epu, cell(8, 8)), waiting_at(kula, cell(8, 16)),
+         waiting_at(meli, cell(16, 12)), waiting_at(kechu, cell(20, 4))],
+    team_desires(B, Ps, none, Ds, Chaser),
+    assertion(Chaser == meli),
+    assertion(Ds = [meli-carrying(meli, ball), kechu-waiting_at(kechu, _),
+                    epu-waiting_at(epu, _), kula-waiting_at(kula, _)]),
+    aggregate_all(count, member(_-carrying(_, _), Ds), NC),
+    assertion(NC == 1),
+    assertion(\+ memberchk('kiñe'-_, Ds)).
+
+test(carrier_is_always_the_chaser) :-
+    players(Ps),
+    B = [waiting_at(ball, cell(10, 12)), waiting_at('kiñe', cell(1, 12)),
+         waiting_at(epu, cell(9, 12)), waiting_at(kula, cell(8, 16)),
+         waiting_at(meli, cell(10, 12)), waiting_at(kechu, cell(20, 4)),
+         carrying(meli, ball)],
+    team_desires(B, Ps, epu, Ds, Chaser),
+    assertion(Chaser == meli),
+    assertion(memberchk(meli-in_goal(ball), Ds)).
+
+test(current_chaser_kept_when_about_as_good) :-
+    players(Ps),
+    B = [waiting_at(ball, cell(18, 12)), waiting_at('kiñe', cell(1, 12)),
+         waiting_at(epu, cell(8, 8)), waiting_at(kula, cell(8, 16)),
+         waiting_at(meli, cell(16, 12)), waiting_at(kechu, cell(15, 11))],
+    team_desires(B, Ps, meli, _, C1),
+    assertion(C1 == meli),
+    team_desires(B, Ps, kechu, _, C2),
+    assertion(C2 == kechu).
+
+test(get_desire_uses_the_threads_beliefs) :-
+    Frame = _{seq:1, t:0.0, play_mode:"play", kickoff_team:null,
+              score:_{blue:0, yellow:0},
+              ball:_{x: -0.3, y:0.0, vx:0.0, vy:0.0},
+              robots:[_{team:"blue", id:1, x: -0.6, y:0.0, theta:0.0,
+                        vx:0.0, vy:0.0, omega:0.0}]},
+    perceptions:set_perceptions(Frame, blue, _),
+    get_desire_for_player(epu, chaser, G),
+    assertion(G == carrying(epu, ball)).
+
+:- end_tests(goalgen).
