@@ -8,6 +8,7 @@
             normalize_angle/2           % +Angle0, -Angle
           ]).
 :- encoding(utf8).
+:- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 :- use_module(library(lists), [member/2, min_list/2]).
 :- use_module(library(option), [option/2, option/3]).
 :- use_module(library(error), [domain_error/2]).

@@ -15,6 +15,7 @@
             clamp_to_field/4            % +X0, +Y0, -X, -Y
           ]).
 :- use_module(library(clpfd)).
+:- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
 
 /** <module> The soccer field as a grid of cells
@@ -137,14 +138,14 @@ point_to_cell_position(X, Y, Cell) :-
     ->  true
     ;   must_be(cell, Cell)
     ),
-    grid_size(Cols, Rows),
-    C in 1..Cols,
-    R in 1..Rows,
     (   number(X), number(Y)
-    ->  point_cell(X, Y, C0, R0),
+    ->  point_cell(X, Y, C0, R0),       % a constrained C, R checks these
         C = C0,
         R = R0
-    ;   when(ground(C-R), cell_center(cell(C, R), X, Y))
+    ;   grid_size(Cols, Rows),
+        C in 1..Cols,
+        R in 1..Rows,
+        when(ground(C-R), cell_center(cell(C, R), X, Y))
     ).
 
 :- multifile error:has_type/2.

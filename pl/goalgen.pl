@@ -6,6 +6,7 @@
             behind_ball/2               % +Beliefs, +Name
           ]).
 :- encoding(utf8).
+:- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 :- use_module(library(lists), [member/2, append/2]).
 :- use_module(library(apply), [maplist/3, exclude/3]).
 :- use_module(field_grid, [grid_size/2, cell_in_own_field/1, cell_distance/3,

@@ -9,6 +9,7 @@
             ball_controlled_by/3        % +World, +Robot, +Slack
           ]).
 :- encoding(utf8).
+:- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 :- use_module(library(error), [must_be/2]).
 :- use_module(library(lists), [member/2]).
 :- use_module(library(apply), [maplist/3, foldl/4]).

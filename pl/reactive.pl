@@ -5,6 +5,7 @@
             home_position/4             % +World, +Name, +Role, -Point
           ]).
 :- encoding(utf8).
+:- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 
 :- use_module(field_grid, [field_geometry/2, in_own_penalty_area/2,
                            centro_arco_propio/2, clamp_to_field/4]).
@@ -90,16 +91,15 @@ in_lane(World, Role, BY) :-
 role_index(defender(K), K).
 role_index(attacker(K), K).
 
+%   How many players of the team share Role's kind (as role/3 assigns).
 role_count(World, Role, N) :-
     length(World.mates, Robots),
-    functor(Role, F, 1),
-    aggregate_all(count,
-                  ( between(1, Robots, Id0),
-                    Id is Id0 - 1,
-                    role(Id, Robots, R),
-                    functor(R, F, 1)
-                  ),
-                  N).
+    Field is max(1, Robots - 1),
+    Defenders is Field // 2,
+    (   Role = defender(_)
+    ->  N = Defenders
+    ;   N is Field - Defenders
+    ).
 
 %!  home_position(+World, +Name, +Role, -Point) is det.
 %

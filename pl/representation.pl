@@ -6,6 +6,7 @@
             intention_achieved/2        % +Action, +Beliefs
           ]).
 :- encoding(utf8).
+:- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 :- use_module(pop, [op(_, _, _)]).
 :- use_module(library(lists), [member/2, append/2]).
 :- use_module(field_grid, [grid_size/2]).

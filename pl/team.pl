@@ -1,0 +1,592 @@
+:- module(team,
+          [ team_start/2,               % +Side, +Options
+            team_stop/1,                % +Side
+            team_status/1,              % +Side
+            team_statistics/2,          % +Side, -Stats
+            team_wait/2,                % +Side, -Stats
+            team_run/2,                 % +Side, +Options
+            add_goal/2,                 % +Robot, +Goal
+            current_plan/2              % +Robot, -Plan
+          ]).
+:- encoding(utf8).
+:- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
+:- use_module(library(lists), [member/2, nth0/3, reverse/2, selectchk/3]).
+:- use_module(library(http/json), [json_write_dict/3]).
+:- use_module(library(apply), [maplist/2, maplist/3, foldl/4, include/3]).
+:- use_module(library(option), [option/2, option/3, select_option/3]).
+:- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
+:- use_module(library(debug), [debug/3]).
+:- use_module(library(pairs), [pairs_values/2]).
+:- use_module(zmq, [zmq_context/1, zmq_context_close/1, zmq_socket/3,
+                    zmq_close/1, zmq_connect/2, zmq_setsockopt/3,
+                    zmq_send_json/2, zmq_recv_json/3]).
+:- use_module(field_grid, [field_grid_configure/1]).
+:- use_module(perceptions, [frame_world/3, world_beliefs/4, empty_memory/1,
+                            robot_name/2]).
+:- use_module(goalgen, [team_desires/5]).
+:- use_module(reactive, [reactive_action/4, role/3]).
+:- use_module(actions, [execute_action/3]).
+:- use_module(representation, [intention_achieved/2]).
+:- use_module(deliberation, [deliberation_start/3, deliberation_post/6,
+                             deliberation_actions/5, deliberation_add_goal/3,
+                             deliberation_plan/3, deliberation_stop/1,
+                             deliberation_status/2]).
+
+/** <module> The soccer team process
+
+A team is one controller thread that owns the team's ZeroMQ socket (a
+DEALER connected to the simulator's ROUTER, docs/protocol.md) and answers
+every frame, and, for the deliberative strategy, one continuous-POP
+planner thread per field player (deliberation.pl over agent.pl).
+
+Each frame the controller (the paper's agent cycle):
+
+    1. turns the frame into the team's world and beliefs
+       (perceptions.pl), skipping with a logged reason a frame it cannot
+       read;
+    2. gives every field player one goal consistent with its mates'
+       (goalgen.pl) and posts each planner its perception and goal (a
+       queue of one: the newest perception replaces an unread one);
+    3. takes whatever action each planner has chosen: a fresh action
+       becomes the robot's intention, which it keeps executing until its
+       effects hold, it times out, or a newer action replaces it; a robot
+       whose planner has nothing to do holds the cell its goal asked for,
+       or plays the reactive strategy (reactive.pl), as does the
+       goalkeeper;
+    4. turns every intention into wheel speeds (actions.pl) and answers
+       the frame with one `command`.
+
+Two ways to run: asynchronous (planners run freely, the controller never
+waits for them: real time) and synchronous (`sync(true)`, for lockstep
+matches): each frame's command waits for every planner's answer to that
+frame's perception, and planning budgets are counted in search nodes,
+so the same seed gives the same match.
+
+A simulator that goes silent is greeted again with `hello` every 0.6 s,
+so a restarted simulator gets the team back within a second; ZeroMQ
+reconnects the socket by itself.
+
+team_run/2 runs a team in the calling thread until the match ends
+(`bin/cpop team`); team_start/2 runs it in the background, for the top
+level, where add_goal/2, current_plan/2, team_status/1 and team_stop/1
+work while the match runs.
+*/
+
+:- dynamic running/3.                   % Side, ControllerThread, Options
+
+                 /*******************************
+                 *          TOP LEVEL           *
+                 *******************************/
+
+%!  team_start(+Side, +Options) is det.
+%
+%   Start team Side (blue or yellow) in a background controller thread.
+%   Options:
+%
+%     - strategy(+S): `deliberative` (default) or `reactive`;
+%     - endpoint(+E): the simulator's team endpoint (default
+%       tcp://127.0.0.1:5555);
+%     - name(+Name): the name given in `hello` (default cpop-<strategy>);
+%     - sync(+Bool): synchronous mode (default false);
+%     - max_nodes(+N), depth(+DB): the planners' search budget per
+%       repair and depth bound (defaults 400 and 8);
+%     - exit_at_end(+Bool): stop when the match ends (default false
+%       here, true for team_run/2).
+%
+%   @error permission_error(start, team, Side) when Side already runs.
+%   @error domain_error(side, Side), domain_error(strategy, S).
+
+team_start(Side, Options) :-
+    check_options(Side, Options),
+    (   running(Side, _, _)
+    ->  permission_error(start, team, Side)
+    ;   true
+    ),
+    atom_concat(team_, Side, Alias),
+    thread_create(team_main(Side, [exit_at_end(false)|Options]), Id,
+                  [alias(Alias), at_exit(retractall(running(Side, _, _)))]),
+    assertz(running(Side, Id, Options)).
+
+permission_error(Action, Type, Culprit) :-
+    throw(error(permission_error(Action, Type, Culprit), _)).
+
+check_options(Side, Options) :-
+    must_be(list, Options),
+    (   memberchk(Side, [blue, yellow])
+    ->  true
+    ;   domain_error(side, Side)
+    ),
+    option(strategy(S), Options, deliberative),
+    (   memberchk(S, [deliberative, reactive])
+    ->  true
+    ;   domain_error(strategy, S)
+    ).
+
+team_main(Side, Options) :-
+    catch(team_run(Side, Options), E,
+          print_message(error, E)).
+
+%!  team_stop(+Side) is det.
+%
+%   Stop team Side: it says `bye`, stops its planners and closes its
+%   socket. Succeeds also when Side is not running.
+
+team_stop(Side) :-
+    (   running(Side, Id, _)
+    ->  catch(thread_send_message(Id, control(stop)), _, true),
+        catch(thread_join(Id, _), _, true),
+        retractall(running(Side, _, _))
+    ;   true
+    ).
+
+%!  team_wait(+Side, -Stats) is det.
+%
+%   Wait until the background team Side ends (its match ended, with
+%   exit_at_end(true), or team_stop/1) and give its final statistics.
+
+team_wait(Side, Stats) :-
+    (   running(Side, Id, _)
+    ->  thread_join(Id, Status),
+        (   Status = exited(Stats)
+        ->  true
+        ;   Stats = _{status:Status}
+        )
+    ;   existence_error(team, Side)
+    ).
+
+%!  team_statistics(+Side, -Stats) is det.
+%
+%   The statistics of the running team Side (a dict: frames, commands,
+%   skipped frames, and per player planner cycles, plans, actions,
+%   noops, fallbacks, replans, cycle and latency percentiles).
+%
+%   @error existence_error(team, Side) when Side is not running.
+
+team_statistics(Side, Stats) :-
+    controller(Side, Id),
+    thread_self(Me),
+    thread_send_message(Id, control(statistics(Me))),
+    (   thread_get_message(Me, team_statistics(Side, Stats0), [timeout(2)])
+    ->  Stats = Stats0
+    ;   existence_error(team_statistics, Side)
+    ).
+
+controller(Side, Id) :-
+    (   running(Side, Id, _)
+    ->  true
+    ;   existence_error(team, Side)
+    ).
+
+%!  team_status(+Side) is det.
+%
+%   Print the statistics of the running team Side.
+
+team_status(Side) :-
+    team_statistics(Side, Stats),
+    print_message(informational, team_statistics(Side, Stats)).
+
+%!  add_goal(+Robot, +Goal) is det.
+%
+%   Give Robot's planner Goal (a fluent of the soccer domain, e.g.
+%   waiting_at(kula, cell(10, 12))), kept before goalgen's desires until
+%   achieved: the paper's future work, goals given by the programmer
+%   while the agent runs.
+%
+%   @error existence_error(planner, Robot) when no running team has a
+%   planner for Robot.
+
+add_goal(Robot, Goal) :-
+    robot_team(Robot, Side),
+    deliberation_add_goal(Side, Robot, Goal).
+
+%!  current_plan(+Robot, -Plan) is det.
+%
+%   Plan is the plan term Robot's planner holds now (print it with
+%   print_plan/1).
+%
+%   @error existence_error(planner, Robot) as add_goal/2.
+
+current_plan(Robot, Plan) :-
+    robot_team(Robot, Side),
+    deliberation_plan(Side, Robot, Plan).
+
+robot_team(Robot, Side) :-
+    (   running(Side, _, Options),
+        option(strategy(deliberative), Options, deliberative)
+    ->  true
+    ;   existence_error(planner, Robot)
+    ).
+
+                 /*******************************
+                 *          CONTROLLER          *
+                 *******************************/
+
+%!  team_run(+Side, +Options) is det.
+%
+%   Play team Side in the calling thread (options as team_start/2, with
+%   exit_at_end(true) the default): connect, register, answer every
+%   frame, until the match ends or a control(stop) message arrives.
+%   Exits with the team's final statistics, which it also returns as
+%   the thread's exit term when run by team_start/2.
+
+team_run(Side, Options) :-
+    check_options(Side, Options),
+    option(endpoint(Endpoint), Options, 'tcp://127.0.0.1:5555'),
+    option(strategy(Strategy), Options, deliberative),
+    atom_concat('cpop-', Strategy, DefaultName),
+    option(name(Name), Options, DefaultName),
+    setup_call_cleanup(
+        open_team_socket(Endpoint, Ctx, Socket),
+        run_with_socket(Side, Strategy, Name, Socket, Options, Stats),
+        close_team_socket(Ctx, Socket)),
+    (   thread_self(main)
+    ->  true
+    ;   thread_exit(Stats)
+    ).
+
+open_team_socket(Endpoint, Ctx, Socket) :-
+    zmq_context(Ctx),
+    zmq_socket(Ctx, dealer, Socket),
+    zmq_setsockopt(Socket, linger, 0),
+    zmq_setsockopt(Socket, reconnect_ivl, 100),
+    zmq_setsockopt(Socket, reconnect_ivl_max, 200),
+    zmq_connect(Socket, Endpoint).
+
+close_team_socket(Ctx, Socket) :-
+    catch(zmq_send_json(Socket, _{type:"bye"}), _, true),
+    zmq_close(Socket),
+    zmq_context_close(Ctx).
+
+run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
+    option(sync(Sync), Options, false),
+    empty_memory(Memory),
+    get_time(Now),
+    empty_stats(Stats0),
+    State0 = ctl{side:Side, strategy:Strategy, name:Name, socket:Socket,
+                 options:Options, sync:Sync, players:[],
+                 memory:Memory, chaser:none, intentions:[],
+                 deliberating:false, last_msg:Now, last_hello:0.0,
+                 stats:Stats0},
+    setup_call_cleanup(
+        true,
+        ( send_hello(State0, State1),
+          controller_loop(State1, State),
+          final_statistics(State, Stats)
+        ),
+        stop_deliberation(Side)),
+    (   option(stats_file(File), Options)
+    ->  write_statistics(File, Stats)
+    ;   true
+    ).
+
+write_statistics(File, Stats) :-
+    setup_call_cleanup(
+        open(File, write, Out, [encoding(utf8)]),
+        json_write_dict(Out, Stats, [width(0)]),
+        close(Out)).
+
+stop_deliberation(Side) :-
+    catch(deliberation_stop(Side), E, print_message(warning, E)).
+
+send_hello(State0, State) :-
+    zmq_send_json(State0.socket,
+                  _{type:"hello", side:State0.side, name:State0.name,
+                    protocol:1}),
+    get_time(Now),
+    State = State0.put(last_hello, Now).
+
+%   The cycle: a control message first (stop, statistics, goals), then
+%   the next message from the simulator, or a renewed hello after
+%   silence.
+controller_loop(State0, State) :-
+    (   thread_peek_message(control(_))
+    ->  thread_get_message(control(C)),
+        control(C, State0, State1)
+    ;   State1 = State0
+    ),
+    (   State1.get(done) == true
+    ->  State = State1
+    ;   receive(State1, State2),
+        controller_loop(State2, State)
+    ).
+
+control(stop, State0, State0.put(done, true)).
+control(statistics(From), State, State) :-
+    final_statistics(State, Stats),
+    thread_send_message(From, team_statistics(State.side, Stats)).
+
+receive(State0, State) :-
+    (   catch(zmq_recv_json(State0.socket, Msg, 50), E,
+              ( skip(State0, E, State1), Msg = skipped ))
+    ->  (   Msg == skipped
+        ->  State = State1
+        ;   get_time(Now),
+            handle_message(Msg, State0.put(last_msg, Now), State)
+        )
+    ;   silence(State0, State)
+    ).
+
+%   Greet a silent simulator again: it may have restarted and forgotten
+%   the team.
+silence(State0, State) :-
+    get_time(Now),
+    (   Now - State0.last_msg > 0.6,
+        Now - State0.last_hello > 0.6
+    ->  debug(cpop(team), '~w: simulator silent, hello again', [State0.side]),
+        send_hello(State0, State1),
+        add_stat(hellos, State1, State)
+    ;   State = State0
+    ).
+
+skip(State0, E, State) :-
+    message_to_codes(E, Text),
+    print_message(warning, format("cpop team ~w: skipped a message: ~s",
+                                  [State0.side, Text])),
+    add_stat(skipped, State0, State).
+
+message_to_codes(E, Codes) :-
+    (   catch(message_to_codes_(E, Codes), _, fail)
+    ->  true
+    ;   format(codes(Codes), "~q", [E])
+    ).
+
+message_to_codes_(E, Codes) :-
+    '$messages':translate_message(E, Lines, []),
+    with_output_to(codes(Codes), print_message_lines(current_output, '', Lines)).
+
+handle_message(Msg, State0, State) :-
+    (   is_dict(Msg),
+        get_dict(type, Msg, Type0),
+        atom_string(Type, Type0)
+    ->  catch(message(Type, Msg, State0, State), E,
+              skip(State0, E, State))
+    ;   skip(State0, error(bad_frame(not_an_object), _), State)
+    ).
+
+message(welcome, Msg, State0, State) :-
+    !,
+    (   get_dict(field, Msg, Field)
+    ->  field_grid_configure(Field),
+        start_players(Field, State0, State)
+    ;   State = State0
+    ).
+message(field, Msg, State0, State) :-
+    !,
+    field_grid_configure(Msg),
+    start_players(Msg, State0, State).
+message(frame, Frame, State0, State) :-
+    !,
+    (   get_dict(field, Frame, Field)
+    ->  field_grid_configure(Field),
+        start_players(Field, State0, State1)
+    ;   State1 = State0
+    ),
+    frame(Frame, State1, State).
+message(error, Msg, State0, State) :-
+    !,
+    print_message(warning, format("cpop team ~w: simulator error: ~p",
+                                  [State0.side, Msg])),
+    add_stat(errors, State0, State).
+message(_, _, State, State).
+
+%   The players, their base roles, and (once) their planners, when the
+%   field geometry says how many robots a team has.
+start_players(Field, State0, State) :-
+    (   State0.players \== []
+    ->  State = State0
+    ;   get_dict(robots_per_team, Field, N)
+    ->  N1 is N - 1,
+        findall(Name-Role,
+                ( between(0, N1, Id),
+                  robot_name(Id, Name),
+                  role(Id, N, Role)
+                ),
+                Players),
+        State1 = State0.put(players, Players),
+        (   State1.strategy == deliberative,
+            State1.deliberating == false
+        ->  field_players(Players, Deliberators),
+            deliberation_start(State1.side, Deliberators, State1.options),
+            State = State1.put(deliberating, true)
+        ;   State = State1
+        )
+    ;   State = State0
+    ).
+
+field_players(Players, Names) :-
+    findall(N, ( member(N-R, Players), R \== goalkeeper ), Names).
+
+                 /*******************************
+                 *            FRAMES            *
+                 *******************************/
+
+frame(Frame, State0, State) :-
+    get_time(T0),
+    (   catch(frame_world(Frame, State0.side, World), E,
+              ( skip(State0, E, State), fail ))
+    ->  world_beliefs(World, State0.memory, Beliefs, Memory),
+        State1 = State0.put(memory, Memory),
+        decide(World, Beliefs, State1, State2, Wheels),
+        zmq_send_json(State2.socket,
+                      _{type:"command", seq:World.seq, wheels:Wheels}),
+        get_time(T1),
+        LatencyMs is (T1 - T0)*1000,
+        add_sample(latency_ms, LatencyMs, State2, State3),
+        add_stat(commands, State3, State4),
+        (   World.mode == 'end',
+            option(exit_at_end(true), State4.options, true)
+        ->  State = State4.put(done, true)
+        ;   State = State4
+        )
+    ;   true
+    ).
+
+%   One intention per robot, then its wheels.
+decide(World, Beliefs, State0, State, Wheels) :-
+    (   State0.deliberating == true
+    ->  team_desires(Beliefs, State0.players, State0.chaser, Desires,
+                     Chaser),
+        findall(Name,
+                ( member(Name-intent(A, Since), State0.intentions),
+                  live_intention(A, Since, World, Beliefs)
+                ),
+                Busy),
+        deliberation_post(State0.side, World.seq, Beliefs, Desires, Busy,
+                          Posted),
+        deliberation_actions(State0.side, State0.sync, World.seq, Posted,
+                             Actions),
+        State1 = State0.put(chaser, Chaser)
+    ;   Desires = [],
+        Actions = [],
+        State1 = State0
+    ),
+    foldl(robot_wheels(World, Beliefs, Desires, Actions), World.mates,
+          []-State1, Wheels0-State),
+    reverse(Wheels0, Wheels).
+
+robot_wheels(World, Beliefs, Desires, Actions,
+             robot(Name, Id, _, _, _, _, _, _), Ws0-State0, [W|Ws0]-State) :-
+    intention(World, Beliefs, Desires, Actions, Name, State0, I, State),
+    execute_action(I, World, wheels(L, R)),
+    W = _{id:Id, left:L, right:R}.
+
+%   Where an intention comes from, in order: a fresh planner action; the
+%   intention being executed, while its effects do not yet hold and it
+%   has not timed out; the goal's cell held once reached; the reactive
+%   strategy.
+intention(World, Beliefs, Desires, Actions, Name, State0, I, State) :-
+    (   memberchk(Name-Role, State0.players)
+    ->  true
+    ;   Role = defender(0)
+    ),
+    (   Role \== goalkeeper,
+        memberchk(Name-A, Actions),
+        A \== noop
+    ->  I = A,
+        set_intention(Name, A, World.t, State0, State1),
+        add_stat(actions, State1, State)
+    ;   Role \== goalkeeper,
+        memberchk(Name-intent(A, Since), State0.intentions),
+        live_intention(A, Since, World, Beliefs)
+    ->  I = A,
+        State = State0
+    ;   Role \== goalkeeper,
+        memberchk(Name-waiting_at(Name, Cell), Desires),
+        memberchk(waiting_at(Name, Cell), Beliefs)
+    ->  I = block(Name, Cell),
+        drop_intention(Name, State0, State1),
+        add_stat(holds, State1, State)
+    ;   reactive_action(World, Name, Role, I),
+        drop_intention(Name, State0, State1),
+        (   State0.deliberating == true,
+            Role \== goalkeeper
+        ->  add_stat(fallbacks, State1, State)
+        ;   State = State1
+        )
+    ).
+
+set_intention(Name, A, T, State0, State) :-
+    drop_intention(Name, State0, State1),
+    State = State1.put(intentions, [Name-intent(A, T)|State1.intentions]).
+
+drop_intention(Name, State0, State) :-
+    (   selectchk(Name-_, State0.intentions, Is)
+    ->  State = State0.put(intentions, Is)
+    ;   State = State0
+    ).
+
+live_intention(A, Since, World, Beliefs) :-
+    intention_timeout(A, Max),
+    World.t - Since =< Max,
+    \+ intention_achieved(A, Beliefs),
+    \+ lost_ball(A, Beliefs).
+
+%   A dribble or a kick ends when the ball has left the robot.
+lost_ball(carry(Ag, _, _), Beliefs) :-
+    \+ memberchk(carrying(Ag, ball), Beliefs).
+
+intention_timeout(move(_, _, _), 1.5).
+intention_timeout(grab(_, _, _), 2.0).
+intention_timeout(carry(_, _, _), 2.5).
+intention_timeout(kick(_, _, _), 0.6).
+
+                 /*******************************
+                 *          STATISTICS          *
+                 *******************************/
+
+empty_stats(stats{frames_skipped:0, commands:0, hellos:0, errors:0,
+                  actions:0, holds:0, fallbacks:0, latency_ms:[]}).
+
+add_stat(Key0, State0, State) :-
+    (   Key0 == skipped
+    ->  Key = frames_skipped
+    ;   Key = Key0
+    ),
+    S0 = State0.stats,
+    V is S0.Key + 1,
+    State = State0.put(stats, S0.put(Key, V)).
+
+add_sample(Key, V, State0, State) :-
+    S0 = State0.stats,
+    State = State0.put(stats, S0.put(Key, [V|S0.Key])).
+
+final_statistics(State, Stats) :-
+    S = State.stats,
+    percentiles(S.latency_ms, LP50, LP99),
+    (   State.deliberating == true
+    ->  deliberation_status(State.side, Planners)
+    ;   Planners = _{}
+    ),
+    Stats = _{side:State.side, strategy:State.strategy,
+              commands:S.commands, frames_skipped:S.frames_skipped,
+              hellos:S.hellos, errors:S.errors,
+              actions_executed:S.actions, holds:S.holds,
+              fallbacks:S.fallbacks,
+              latency_ms_p50:LP50, latency_ms_p99:LP99,
+              planners:Planners}.
+
+percentiles([], 0.0, 0.0) :- !.
+percentiles(Samples, P50, P99) :-
+    msort(Samples, Sorted),
+    length(Sorted, N),
+    I50 is min(N - 1, floor(N*0.5)),
+    I99 is min(N - 1, floor(N*0.99)),
+    nth0(I50, Sorted, P50),
+    nth0(I99, Sorted, P99).
+
+:- multifile prolog:message//1.
+prolog:message(team_statistics(Side, S)) -->
+    [ 'team ~w (~w): ~d commands, ~d frames skipped, ~d actions executed, ~d fallbacks to reactive'-
+      [Side, S.strategy, S.commands, S.frames_skipped, S.actions_executed, S.fallbacks], nl,
+      '  frame-to-command latency p50 ~3f ms, p99 ~3f ms'-
+      [S.latency_ms_p50, S.latency_ms_p99] ],
+    planner_lines(S.planners).
+
+planner_lines(P) -->
+    { dict_pairs(P, _, Pairs) },
+    planner_lines_(Pairs).
+
+planner_lines_([]) --> [].
+planner_lines_([Name-St|T]) -->
+    [ nl, '  ~w: ~p'-[Name, St] ],
+    planner_lines_(T).
