@@ -78,7 +78,13 @@ execute_action(Intention, World, Wheels) :-
 intention_wheels(move(_, _, To), World, Robot, W) :-
     !,
     cell_center(To, X, Y),
-    drive_to(World, Robot, point(X, Y), [slow_radius(0.05)], W).
+    World.ball = ball(BX, BY, _, _),
+    (   (X - BX)**2 + (Y - BY)**2 < 0.15**2
+    ->  % a move to the ball's side is getting behind it: around the
+        % ball, never through it
+        intention_wheels(grab(_, _, _), World, Robot, W)
+    ;   drive_to(World, Robot, point(X, Y), [slow_radius(0.05)], W)
+    ).
 intention_wheels(grab(_, _, _), World, Robot, W) :-
     !,
     shot_target(World, Robot, T),
@@ -89,7 +95,7 @@ intention_wheels(carry(_, _, To), World, Robot, W) :-
     !,
     cell_center(To, X, Y),
     max_speed(V),
-    Speed is 0.75*V,
+    Speed is 0.9*V,
     approach_ball(World, Robot, point(X, Y), [speed(Speed)], W).
 intention_wheels(kick(_, _, goal), World, Robot, W) :-
     !,

@@ -100,6 +100,7 @@ geo(Key, Value) :-
     default_value(Key, Value).
 
 default_value(goal_width_m, 0.4).
+default_value(goal_area_depth_m, 0.15).
 default_value(penalty_area_depth_m, 0.35).
 default_value(penalty_area_width_m, 0.8).
 default_value(robot_size_m, 0.075).
@@ -234,12 +235,16 @@ cell_in_own_field(cell(C, R)) :-
 %!  centro_arco_propio(-Cell, -Point) is det.
 %
 %   The own goal's centre: Point = point(X, Y) the middle of the own
-%   goal line, Cell the grid cell in front of it (where a goalkeeper
-%   or a defender waits, the paper's Example 1).
+%   goal line, Cell the grid cell in front of the goal mouth just
+%   outside the goal area (where a defender waits, the paper's
+%   Example 1; the goalkeeper has the goal area).
 
-centro_arco_propio(cell(1, R), point(X, 0.0)) :-
+centro_arco_propio(cell(C, R), point(X, 0.0)) :-
     geo(length, L),
     X is -L/2,
+    geo(goal_area_depth_m, GA),
+    cell_size(CW, _),
+    C is floor(GA/CW) + 2,
     middle_row(R).
 
 %!  centro_arco_contrario(-Cell, -Point) is det.

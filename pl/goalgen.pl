@@ -68,7 +68,18 @@ desire_for_player(Beliefs, Name, Role, Goal) :-
     Role \== goalkeeper,
     memberchk(waiting_at(ball, BallCell), Beliefs),
     memberchk(waiting_at(Name, _), Beliefs),
-    desire(Role, Beliefs, Name, BallCell, Goal).
+    desire(Role, Beliefs, Name, BallCell, Goal0),
+    (   Goal0 = waiting_at(Name, Cell0)
+    ->  inside_grid(Cell0, Cell),
+        Goal = waiting_at(Name, Cell)
+    ;   Goal = Goal0
+    ).
+
+%   Cells computed from the ball's are kept inside the grid.
+inside_grid(cell(C0, R0), cell(C, R)) :-
+    grid_size(Cols, Rows),
+    C is max(1, min(Cols, C0)),
+    R is max(1, min(Rows, R0)).
 
 desire(chaser, Beliefs, Name, _, in_goal(ball)) :-
     memberchk(carrying(Name, ball), Beliefs),
@@ -94,7 +105,10 @@ desire(defender(K), Beliefs, Name, BallCell, waiting_at(Name, Cell)) :-
         spread(K, Cell0, Cell)
     ).
 desire(support, _, Name, BallCell, waiting_at(Name, Cell)) :-
-    support_cell(BallCell, Cell).
+    (   cell_in_own_field(BallCell)
+    ->  support_cell(BallCell, Cell)
+    ;   backing_cell(BallCell, Cell)
+    ).
 
 %!  behind_ball(+Beliefs, +Name) is semidet.
 %
@@ -128,6 +142,15 @@ spread(K, cell(C, R0), cell(C, R)) :-
     ;   R1 is R0 + 3*(K mod 2)*2 - 3,
         R is max(1, min(Rows, R1))
     ).
+
+%   Behind the ball on its line to the opponent goal: where the ball
+%   comes back to when the chaser loses it, and from where the support
+%   takes over the push.
+backing_cell(cell(BC, BR), cell(C, R)) :-
+    grid_size(_, Rows),
+    Mid is (Rows + 1) // 2,
+    C is max(1, BC - 3),
+    R is BR + sign(BR - Mid)*min(2, abs(BR - Mid)).
 
 %   Ahead of the ball, on the side of the field with more room.
 support_cell(cell(BC, BR), cell(C, R)) :-

@@ -426,7 +426,7 @@ frame(Frame, State0, State) :-
               ( skip(State0, E, State), fail ))
     ->  world_beliefs(World, State0.memory, Beliefs, Memory),
         State1 = State0.put(memory, Memory),
-        decide(World, Beliefs, State1, State2, Wheels),
+        safe_decide(World, Beliefs, State1, State2, Wheels),
         zmq_send_json(State2.socket,
                       _{type:"command", seq:World.seq, wheels:Wheels}),
         get_time(T1),
@@ -439,6 +439,30 @@ frame(Frame, State0, State) :-
         ;   State = State4
         )
     ;   true
+    ).
+
+%   Whatever goes wrong deciding, the frame is answered: a fault in the
+%   deliberative layer leaves every robot on the reactive strategy for
+%   this frame.
+safe_decide(World, Beliefs, State0, State, Wheels) :-
+    catch(decide(World, Beliefs, State0, State, Wheels), E, true),
+    (   var(E)
+    ->  true
+    ;   message_to_codes(E, Text),
+        print_message(warning, format("cpop team ~w: frame ~w played reactive: ~s",
+                                      [State0.side, World.seq, Text])),
+        add_stat(errors, State0, State),
+        findall(W,
+                ( member(robot(Name, Id, _, _, _, _, _, _), World.mates),
+                  (   memberchk(Name-Role, State0.players)
+                  ->  true
+                  ;   Role = defender(0)
+                  ),
+                  reactive_action(World, Name, Role, I),
+                  execute_action(I, World, wheels(L, R)),
+                  W = _{id:Id, left:L, right:R}
+                ),
+                Wheels)
     ).
 
 %   One intention per robot, then its wheels.

@@ -86,7 +86,7 @@ test(own_field, [setup(middle)]) :-
 
 test(goals, [setup(middle)]) :-
     centro_arco_propio(C, point(X, Y)),
-    assertion(C == cell(1, 12)),
+    assertion(C == cell(3, 12)),
     assertion(X =:= -1.1),
     assertion(Y =:= 0.0),
     centro_arco_contrario(C2, point(X2, _)),

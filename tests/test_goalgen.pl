@@ -38,11 +38,17 @@ test(attacking_chaser_goes_for_the_ball) :-
     desire_for_player(B, meli, chaser, G),
     assertion(G == carrying(meli, ball)).
 
-test(support_ahead_of_the_ball) :-
-    B = [waiting_at(ball, cell(16, 5)), waiting_at(kechu, cell(12, 3))],
+test(support_ahead_of_the_ball_in_own_field) :-
+    B = [waiting_at(ball, cell(10, 5)), waiting_at(kechu, cell(12, 3))],
     desire_for_player(B, kechu, support, waiting_at(kechu, cell(C, R))),
-    assertion(C > 16),
+    assertion(C > 10),
     assertion(R > 5).
+
+test(support_backs_up_the_attack) :-
+    B = [waiting_at(ball, cell(20, 5)), waiting_at(kechu, cell(12, 3))],
+    desire_for_player(B, kechu, support, waiting_at(kechu, cell(C, R))),
+    assertion(C < 20),
+    assertion(abs(R - 5) =< 2).
 
 test(defender_blocks_the_line_to_own_goal) :-
     B = [waiting_at(ball, cell(10, 20)), waiting_at(epu, cell(3, 12))],
