@@ -47,7 +47,8 @@ top_dir(Dir) :-
 
 %!  main is det.
 %
-%   Entry point of `swipl pl/match.pl team|match ARGS...`.
+%   Entry point of `swipl -g match:main pl/match.pl team|match ARGS...`
+%   (what bin/cpop runs).
 
 main :-
     current_prolog_flag(argv, Argv),
@@ -359,7 +360,8 @@ start_team(Ctx, Endpoint, Side-Strategy, team(Side, Pid, StatsFile)) :-
         append(Args1, ['--max-nodes', NA], Args)
     ;   Args = Args1
     ),
-    process_create(path(swipl), ['-O'|Args], [process(Pid)]).
+    process_create(path(swipl), ['-O', '-g', 'match:main', '-t', 'halt(1)'|Args],
+                   [process(Pid)]).
 
 %   The simulator ends the match by itself; a team that crashed makes it
 %   wait for that side only up to its frame time-out, so the match goes on.
@@ -445,4 +447,4 @@ print_team(Side, S) :-
 prolog:error_message(simulator_failed(Why)) -->
     [ 'the simulator failed: ~p'-[Why] ].
 
-:- initialization(main, main).
+

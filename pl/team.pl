@@ -103,7 +103,11 @@ team_start(Side, Options) :-
     ;   true
     ),
     atom_concat(team_, Side, Alias),
-    thread_create(team_main(Side, [exit_at_end(false)|Options]), Id,
+    (   option(exit_at_end(_), Options)
+    ->  Options1 = Options
+    ;   Options1 = [exit_at_end(false)|Options]
+    ),
+    thread_create(team_main(Side, Options1), Id,
                   [alias(Alias), at_exit(retractall(running(Side, _, _)))]),
     assertz(running(Side, Id, Options)).
 
