@@ -284,7 +284,12 @@ run_match(Ctx, Procs, Result) :-
     Result = SimResult.put(_{prolog_teams:Teams, record:Ctx.record,
                              result_file:Ctx.result,
                              blue_strategy:Ctx.blue,
-                             yellow_strategy:Ctx.yellow}).
+                             yellow_strategy:Ctx.yellow}),
+    % one file says it all: the simulator's result and the teams' own
+    setup_call_cleanup(
+        open(Ctx.result, write, Out, [encoding(utf8)]),
+        json_write_dict(Out, Result, [width(0)]),
+        close(Out)).
 
 read_json_file(File, Dict) :-
     setup_call_cleanup(
