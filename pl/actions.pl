@@ -89,8 +89,7 @@ intention_wheels(grab(_, _, _), World, Robot, W) :-
     !,
     shot_target(World, Robot, T),
     max_speed(V),
-    Speed is 0.8*V,
-    approach_ball(World, Robot, T, [speed(Speed)], W).
+    approach_ball(World, Robot, T, [speed(V)], W).
 intention_wheels(carry(_, _, To), World, Robot, W) :-
     !,
     cell_center(To, X, Y),
@@ -111,9 +110,15 @@ intention_wheels(pass(_, _, Mate), World, Robot, W) :-
     ).
 intention_wheels(block(_, Cell), World, Robot, W) :-
     !,
-    cell_center(Cell, X, Y),
     World.ball = ball(BX, BY, _, _),
-    intention_wheels(goto_facing(_, X, Y, BX, BY), World, Robot, W).
+    Robot = robot(_, _, RX, RY, _, _, _, _),
+    (   (BX - RX)**2 + (BY - RY)**2 < 0.25**2,
+        RX < BX
+    ->  % the ball comes to the blocker: clear it up field
+        intention_wheels(shoot(_), World, Robot, W)
+    ;   cell_center(Cell, X, Y),
+        intention_wheels(goto_facing(_, X, Y, BX, BY), World, Robot, W)
+    ).
 intention_wheels(goto(_, X, Y), World, Robot, W) :-
     !,
     drive_to(World, Robot, point(X, Y), [], W).

@@ -28,9 +28,10 @@ Two levels:
       perception, consistently: exactly one `chaser` (the player that
       reaches the ball soonest from behind, the current chaser kept
       unless another is clearly better, so two players never chase the
-      same ball), one `support` ahead of the play for the rebound or the
-      through ball, and `defender(K)` for the rest (never attacking while
-      defending). The goalkeeper stays reactive, as in the paper.
+      same ball), one `support` backing the chaser up, with the ball in
+      the opponent field a `striker` at the far post, and `defender(K)`
+      for the rest (never attacking while defending). The goalkeeper
+      stays reactive, as in the paper.
     * get_desire_for_player/3 (the paper's name, Example 1 and its
       attacking counterpart) gives the goal of one player in its role:
         - chaser, ball in the own field: carrying(Name, ball) when
@@ -45,8 +46,10 @@ Two levels:
           or on the line from the ball to the goal, blocking the shot
           (K = 0); ball in the opponent field: cover cells on that line
           near the centre;
-        - support: waiting_at(Name, Cell) a few cells ahead of the ball
-          on the side with more room.
+        - support: waiting_at(Name, Cell) a few cells behind the ball,
+          where the ball comes back when the chaser loses it;
+        - striker: waiting_at(Name, Cell) in front of the opponent goal
+          on the side away from the ball, for the rebound.
 */
 
 %!  get_desire_for_player(+Name, +Role, -Goal) is semidet.
@@ -105,10 +108,9 @@ desire(defender(K), Beliefs, Name, BallCell, waiting_at(Name, Cell)) :-
         spread(K, Cell0, Cell)
     ).
 desire(support, _, Name, BallCell, waiting_at(Name, Cell)) :-
-    (   cell_in_own_field(BallCell)
-    ->  support_cell(BallCell, Cell)
-    ;   backing_cell(BallCell, Cell)
-    ).
+    backing_cell(BallCell, Cell).
+desire(striker, _, Name, BallCell, waiting_at(Name, Cell)) :-
+    far_post_cell(BallCell, Cell).
 
 %!  behind_ball(+Beliefs, +Name) is semidet.
 %
@@ -143,7 +145,7 @@ spread(K, cell(C, R0), cell(C, R)) :-
         R is max(1, min(Rows, R1))
     ).
 
-%   Behind the ball on its line to the opponent goal: where the ball
+%   Behind the ball towards the own goal: where the ball
 %   comes back to when the chaser loses it, and from where the support
 %   takes over the push.
 backing_cell(cell(BC, BR), cell(C, R)) :-
@@ -152,14 +154,15 @@ backing_cell(cell(BC, BR), cell(C, R)) :-
     C is max(1, BC - 3),
     R is BR + sign(BR - Mid)*min(2, abs(BR - Mid)).
 
-%   Ahead of the ball, on the side of the field with more room.
-support_cell(cell(BC, BR), cell(C, R)) :-
+%   In front of the opponent goal on the side away from the ball: where
+%   a shot that misses, or a ball pushed across, comes to.
+far_post_cell(cell(BC, BR), cell(C, R)) :-
     grid_size(Cols, Rows),
     Mid is (Rows + 1) // 2,
-    C is max(Cols // 2 + 2, min(Cols - 4, BC + 5)),
+    C is max(BC, Cols - 4),
     (   BR >= Mid
-    ->  R is max(3, BR - 7)
-    ;   R is min(Rows - 2, BR + 7)
+    ->  R is Mid - 3
+    ;   R is Mid + 3
     ).
 
 %!  team_roles(+Beliefs, +Players, +Chaser0, -Roles) is det.
@@ -185,11 +188,18 @@ team_roles(Beliefs, Players, Chaser0, Roles) :-
     findall(N-B, ( member(N-B, Field), N \== Chaser ), Others),
     findall(N, member(N-attacker(_), Others), Attackers),
     findall(N, member(N-defender(_), Others), Defenders),
-    (   Attackers = [Support|MoreAttackers]
-    ->  SupportRoles = [Support-support],
-        append(Defenders, MoreAttackers, Backs)
+    append(Attackers, Defenders, Free),
+    (   Free = [Support|Free1]
+    ->  (   \+ cell_in_own_field(BallCell),
+            Free1 = [Striker|Backs0],
+            Backs0 \== []
+        ->  SupportRoles = [Support-support, Striker-striker],
+            Backs = Backs0
+        ;   SupportRoles = [Support-support],
+            Backs = Free1
+        )
     ;   SupportRoles = [],
-        Backs = Defenders
+        Backs = []
     ),
     numbered_defenders(Backs, 0, BackRoles),
     findall(N-goalkeeper, member(N-goalkeeper, Players), Keepers),

@@ -38,11 +38,11 @@ test(attacking_chaser_goes_for_the_ball) :-
     desire_for_player(B, meli, chaser, G),
     assertion(G == carrying(meli, ball)).
 
-test(support_ahead_of_the_ball_in_own_field) :-
-    B = [waiting_at(ball, cell(10, 5)), waiting_at(kechu, cell(12, 3))],
-    desire_for_player(B, kechu, support, waiting_at(kechu, cell(C, R))),
-    assertion(C > 10),
-    assertion(R > 5).
+test(striker_waits_at_the_far_post) :-
+    B = [waiting_at(ball, cell(20, 5)), waiting_at(kechu, cell(12, 3))],
+    desire_for_player(B, kechu, striker, waiting_at(kechu, cell(C, R))),
+    assertion(C >= 24),
+    assertion(R > 12).
 
 test(support_backs_up_the_attack) :-
     B = [waiting_at(ball, cell(20, 5)), waiting_at(kechu, cell(12, 3))],
@@ -69,6 +69,9 @@ test(one_chaser_one_support_rest_defend) :-
     assertion(Chaser == meli),
     assertion(Ds = [meli-carrying(meli, ball), kechu-waiting_at(kechu, _),
                     epu-waiting_at(epu, _), kula-waiting_at(kula, _)]),
+    team_roles(B, Ps, none, Roles),
+    assertion(Roles == ['kiñe'-goalkeeper, meli-chaser, kechu-support,
+                        epu-striker, kula-defender(0)]),
     aggregate_all(count, member(_-carrying(_, _), Ds), NC),
     assertion(NC == 1),
     assertion(\+ memberchk('kiñe'-_, Ds)).
