@@ -14,6 +14,7 @@
 :- use_module(cpop(plan_display)).
 :- use_module(cpop(domains/blocks), []).
 :- use_module(cpop(domains/grid), []).
+:- use_module(cpop(team)).                     % the soccer team: team_start/2, add_goal/2, ...
 
 :- initialization(cpop_banner).
 

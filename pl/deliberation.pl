@@ -255,7 +255,8 @@ deliberation_status(Side, Status) :-
             ),
             Pairs),
     totals(Pairs, Total),
-    dict_pairs(Status0, planners, Pairs),
+    maplist([N-S0, N-S1]>>del_dict(cycle_ms, S0, _, S1), Pairs, Pairs1),
+    dict_pairs(Status0, planners, Pairs1),
     Status = Status0.put(total, Total).
 
 planner_stats(Side, Name, Id, Queue, S) :-
@@ -345,7 +346,8 @@ planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0) :-
     ;   Msg = stats(From)
     ->  Counts0 = C,
         percentiles(C.cycle_ms, P50, P99),
-        S = C.put(_{cycle_ms_p50:P50, cycle_ms_p99:P99}),
+        del_dict(cycle_ms, C, _, C1),
+        S = C1.put(_{cycle_ms_p50:P50, cycle_ms_p99:P99, cycle_ms:C.cycle_ms}),
         thread_send_message(From, planner_stats(Name, S)),
         planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0)
     ;   Msg = add_goal(Goal)
@@ -360,7 +362,7 @@ planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0) :-
         thread_send_message(Answers, answer(Seq, Name, Action, Outcome)),
         retractall(published_plan(Side, Name, _)),
         assertz(published_plan(Side, Name, Plan)),
-        new_plan(Outcome, Plan0, Plan, New),
+        new_plan(Outcome, Plan0, Plan, Action, New),
         count(Outcome-New, Reset, Action, Ms, Counts0, Counts),
         planner_loop(Side, Name, Queue, Answers, DB, Plan, Counts)
     ;   planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0)
@@ -371,7 +373,8 @@ planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0) :-
 cycle(Beliefs, Goal, DB, Plan0, Plan, Action, Outcome, Reset) :-
     retractall(desire(_)),
     assertz(desire(Goal)),
-    situation_waypoints(Beliefs, Goal, Waypoints, Shooting),
+    findall(G, programmer_goal(G), Given),
+    situation_waypoints(Beliefs, [Goal|Given], Waypoints, Shooting),
     set_waypoints(Waypoints, Shooting),
     update_effects(Beliefs),
     plan_goals(Plan0, Goals),
@@ -389,16 +392,19 @@ cycle(Beliefs, Goal, DB, Plan0, Plan, Action, Outcome, Reset) :-
     forall(( programmer_goal(G), \+ memberchk(G, Left) ),
            retract(programmer_goal(G))).
 
-%   A plan was found this cycle: it holds a step the previous plan did
-%   not (the executed action left it).
-new_plan(planned, plan(As0, _, _, _, _), plan(As, _, _, _, _), New) :-
+%   A plan was found this cycle: the plan, or the action taken out of it,
+%   holds a step the previous plan did not have.
+new_plan(planned, plan(As0, _, _, _, _), plan(As, _, _, _, _), Action, New) :-
     !,
-    (   member(act(_, A), As),
+    (   (   member(act(_, A), As)
+        ;   Action \== noop,
+            A = Action
+        ),
         \+ memberchk(act(_, A), As0)
     ->  New = true
     ;   New = false
     ).
-new_plan(_, _, _, false).
+new_plan(_, _, _, _, false).
 
 count(Outcome-New, Reset, Action, Ms, C0, C) :-
     inc(cycles, C0, C1),

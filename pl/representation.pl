@@ -1,6 +1,6 @@
 :- module(representation,
           [ soccer_goal_fluent/1,       % ?Goal
-            situation_waypoints/4,      % +Beliefs, +Goal, -Waypoints, -Shooting
+            situation_waypoints/4,      % +Beliefs, +Goals, -Waypoints, -Shooting
             set_waypoints/2,            % +Waypoints, +Shooting
             waypoint/1,                 % ?Cell
             intention_achieved/2        % +Action, +Beliefs
@@ -158,16 +158,20 @@ set_waypoints(Waypoints, Shooting) :-
     forall(member(C, Waypoints), assertz(waypoint_cell(C))),
     forall(member(C, Shooting), assertz(shooting(C))).
 
-%!  situation_waypoints(+Beliefs, +Goal, -Waypoints, -Shooting) is det.
+%!  situation_waypoints(+Beliefs, +Goals, -Waypoints, -Shooting) is det.
 %
-%   The cells that matter for reaching Goal from Beliefs: the goal's
-%   own cell, the three cells behind the ball, the ball's cell, and the
+%   The cells that matter for reaching Goals (a goal or a list of them)
+%   from Beliefs: the goals' own cells, the three cells behind the ball, the ball's cell, and the
 %   shooting cells (the last columns before the opponent goal, near the
 %   goal mouth) whose line to the goal no opponent stands in; Shooting
 %   are the latter.
 
-situation_waypoints(Beliefs, Goal, Waypoints, Shooting) :-
-    findall(C, goal_cell(Goal, C), GoalCells),
+situation_waypoints(Beliefs, Goals, Waypoints, Shooting) :-
+    (   is_list(Goals)
+    ->  GoalList = Goals
+    ;   GoalList = [Goals]
+    ),
+    findall(C, ( member(G, GoalList), goal_cell(G, C) ), GoalCells),
     (   memberchk(waiting_at(ball, cell(BC, BR)), Beliefs)
     ->  findall(cell(C, R),
                 ( C is BC - 1, C >= 1,
