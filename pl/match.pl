@@ -55,6 +55,15 @@ main :-
     catch(dispatch(Argv), E, (report(E), halt(2))),
     halt(0).
 
+%   Ctrl-C or a TERM signal unwinds the match, whose cleanup stops every
+%   process it started.
+interrupted(Signal) :-
+    throw(error(interrupted(Signal), _)).
+
+:- multifile prolog:error_message//1.
+prolog:error_message(interrupted(Signal)) -->
+    [ 'interrupted (signal ~w): every process stopped'-[Signal] ].
+
 dispatch([team|Argv]) :-
     !,
     team_main(Argv).
@@ -183,6 +192,8 @@ flag_value(number, Flag, V0, V) :-
                  *******************************/
 
 match_main(Argv) :-
+    on_signal(int, _, interrupted),
+    on_signal(term, _, interrupted),
     (   memberchk('--help', Argv)
     ->  match_usage
     ;   parse_flags(Argv, match, Flags),
@@ -256,12 +267,21 @@ play_match(Options, Result) :-
                 options:Options},
     setup_call_cleanup(
         true,
-        run_match(Ctx, Procs, Result),
-        stop_all(Procs)).
+        run_match(Ctx, Result),
+        stop_started).
 
-run_match(Ctx, Procs, Result) :-
+%   The processes started, recorded as they start: on an exception the
+%   bindings of the match are undone, the record is not.
+:- dynamic started/1.
+
+started_process(Pid) :-
+    assertz(started(Pid)).
+
+stop_started :-
+    forall(retract(started(Pid)), kill_wait(Pid)).
+
+run_match(Ctx, Result) :-
     start_simulator(Ctx, Sim, Endpoint),
-    Procs = [Sim|TeamProcs],
     findall(Side-Strategy,
             ( member(Side, [blue, yellow]),
               get_dict(Side, Ctx, Strategy),
@@ -331,6 +351,7 @@ start_simulator(Ctx, sim(Pid, Out), Endpoint) :-
                    [ stdout(pipe(Out)), process(Pid),
                      environment(['PYTHONPATH'=SimDir])
                    ]),
+    started_process(Pid),
     read_ready(Out, Endpoint).
 
 side_arg(deliberative, external).
@@ -348,7 +369,8 @@ read_ready(Out, Endpoint) :-
     ).
 
 start_team(Ctx, Endpoint, Side-Strategy, team(Side, Pid, StatsFile)) :-
-    format(atom(StatsFile), '~w/team-~w-~w.json', [Ctx.out, Side, Ctx.seed]),
+    current_prolog_flag(pid, Me),
+    format(atom(StatsFile), '~w/team-~w-~w-~w.json', [Ctx.out, Side, Ctx.seed, Me]),
     (   exists_file(StatsFile)
     ->  delete_file(StatsFile)
     ;   true
@@ -366,16 +388,28 @@ start_team(Ctx, Endpoint, Side-Strategy, team(Side, Pid, StatsFile)) :-
     ;   Args = Args1
     ),
     process_create(path(swipl), ['-O', '-g', 'match:main', '-t', 'halt(1)'|Args],
-                   [process(Pid)]).
+                   [process(Pid)]),
+    started_process(Pid).
 
 %   The simulator ends the match by itself; a team that crashed makes it
 %   wait for that side only up to its frame time-out, so the match goes on.
+%   The simulator's output is drained by a thread of its own, so the
+%   main thread only ever waits in short slices and a signal (Ctrl-C)
+%   reaches it at once.
 wait_simulator(_Ctx, sim(Pid, Out), _Teams) :-
-    read_string(Out, _, _),
-    process_wait(Pid, Status, [timeout(infinite)]),
+    thread_create(read_string(Out, _, _), Drain, []),
+    wait_process(Pid, Status),
+    thread_join(Drain, _),
     (   Status == exit(0)
     ->  true
     ;   throw(error(simulator_failed(Status), _))
+    ).
+
+wait_process(Pid, Status) :-
+    (   process_wait(Pid, Status0, [timeout(0.2)]),
+        Status0 \== timeout
+    ->  Status = Status0
+    ;   wait_process(Pid, Status)
     ).
 
 wait_team(team(Side, Pid, _)) :-
@@ -383,22 +417,6 @@ wait_team(team(Side, Pid, _)) :-
     (   Status == exit(0)
     ->  true
     ;   print_message(warning, format("team ~w ended with ~p", [Side, Status]))
-    ).
-
-stop_all(Procs) :-
-    (   var(Procs)
-    ->  true
-    ;   maplist(stop_process, Procs)
-    ).
-
-stop_process(P) :-
-    (   var(P)
-    ->  true
-    ;   P = sim(Pid, _)
-    ->  kill_wait(Pid)
-    ;   P = team(_, Pid, _)
-    ->  kill_wait(Pid)
-    ;   true
     ).
 
 kill_wait(Pid) :-
@@ -448,7 +466,6 @@ print_team(Side, S) :-
     ;   format("~w: ~p~n", [Side, S])
     ).
 
-:- multifile prolog:error_message//1.
 prolog:error_message(simulator_failed(Why)) -->
     [ 'the simulator failed: ~p'-[Why] ].
 
