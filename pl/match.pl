@@ -295,7 +295,8 @@ run_match(Ctx, Result) :-
     findall(Side-Stats,
             ( member(team(Side, _, StatsFile), TeamProcs),
               (   exists_file(StatsFile)
-              ->  read_json_file(StatsFile, Stats)
+              ->  read_json_file(StatsFile, Stats),
+                  delete_file(StatsFile)        % now part of the result file
               ;   Stats = _{error:"the team wrote no statistics"}
               )
             ),
