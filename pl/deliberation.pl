@@ -6,7 +6,8 @@
             deliberation_plan/3,        % +Side, +Name, -Plan
             deliberation_stop/1,        % +Side
             deliberation_status/2,      % +Side, -Status
-            deliberation_kill/2         % +Side, +Name
+            deliberation_kill/2,        % +Side, +Name
+            percentiles/3               % +Samples, -P50, -P99
           ]).
 :- encoding(utf8).
 :- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
@@ -290,6 +291,11 @@ totals(Pairs, Total) :-
 pairs_sum(Pairs, Key, Sum) :-
     findall(V, ( member(_-S, Pairs), get_dict(Key, S, V) ), Vs),
     sum_list(Vs, Sum).
+
+%!  percentiles(+Samples, -P50, -P99) is det.
+%
+%   The median and the 99th percentile of a list of numbers (0.0 for
+%   none).
 
 percentiles([], 0.0, 0.0) :- !.
 percentiles(Samples, P50, P99) :-

@@ -10,7 +10,7 @@
           ]).
 :- encoding(utf8).
 :- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
-:- use_module(library(lists), [member/2, nth0/3, reverse/2, selectchk/3]).
+:- use_module(library(lists), [member/2, reverse/2, selectchk/3]).
 :- use_module(library(http/json), [json_write_dict/3]).
 :- use_module(library(apply), [maplist/2, maplist/3, foldl/4, include/3]).
 :- use_module(library(option), [option/2, option/3, select_option/3]).
@@ -30,7 +30,7 @@
 :- use_module(deliberation, [deliberation_start/3, deliberation_post/6,
                              deliberation_actions/5, deliberation_add_goal/3,
                              deliberation_plan/3, deliberation_stop/1,
-                             deliberation_status/2]).
+                             deliberation_status/2, percentiles/3]).
 
 /** <module> The soccer team process
 
@@ -593,14 +593,6 @@ final_statistics(State, Stats) :-
               latency_ms_p50:LP50, latency_ms_p99:LP99,
               planners:Planners}.
 
-percentiles([], 0.0, 0.0) :- !.
-percentiles(Samples, P50, P99) :-
-    msort(Samples, Sorted),
-    length(Sorted, N),
-    I50 is min(N - 1, floor(N*0.5)),
-    I99 is min(N - 1, floor(N*0.99)),
-    nth0(I50, Sorted, P50),
-    nth0(I99, Sorted, P99).
 
 :- multifile prolog:message//1.
 prolog:message(team_statistics(Side, S)) -->
