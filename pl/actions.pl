@@ -92,10 +92,16 @@ intention_wheels(grab(_, _, _), World, Robot, W) :-
     approach_ball(World, Robot, T, [speed(V)], W).
 intention_wheels(carry(_, _, To), World, Robot, W) :-
     !,
+    % dribble towards the shooting cell while far from it, then through
+    % the ball at the goal mouth's clearest point
     cell_center(To, X, Y),
+    Robot = robot(_, _, RX, RY, _, _, _, _),
+    (   (X - RX)**2 + (Y - RY)**2 > 0.4**2
+    ->  Target = point(X, Y)
+    ;   shot_target(World, Robot, Target)
+    ),
     max_speed(V),
-    Speed is 0.9*V,
-    approach_ball(World, Robot, point(X, Y), [speed(Speed)], W).
+    approach_ball(World, Robot, Target, [speed(V)], W).
 intention_wheels(kick(_, _, goal), World, Robot, W) :-
     !,
     intention_wheels(shoot(_), World, Robot, W).
