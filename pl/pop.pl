@@ -6,17 +6,18 @@
             plan_steps/2,               % +Plan, -Actions
             plan_actions/2,             % +Plan, -Steps
             condition_kind/3,           % +Domain, +Condition, -Kind
+            complete_plan/2,            % +Domain, +Plan
             op(1150, xfx, <-),
             op(1150, xfx, <<)
           ]).
 :- use_module(library(apply), [foldl/4, include/3, maplist/3]).
 :- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4, reverse/2, clumped/2]).
-:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, map_assoc/3, assoc_to_keys/2, list_to_assoc/2]).
+:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, map_assoc/3, assoc_to_keys/2, assoc_to_values/2, list_to_assoc/2]).
 :- use_module(library(aggregate), [aggregate_all/3]).
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
 :- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
 :- use_module(library(ordsets), [ord_union/3, ord_memberchk/2, list_to_ord_set/2]).
-:- use_module(library(pairs), [pairs_values/2]).
+:- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
 :- use_module(library(error), [must_be/2, existence_error/2]).
 :- use_module(library(debug), [debug/3]).
@@ -109,7 +110,12 @@ additive heuristic (h_add, VHPOP's ADD) of the open fluent conditions:
 the cost of a ground atom is the h_add cost of reaching it from State in
 the delete relaxation, computed once per planning call by a Dijkstra pass
 over the ground actions the reachable atoms enable; an open condition
-with variables costs the least of the atoms it unifies with.  Flaw
+with variables costs the least of the atoms it unifies with, and the
+open conditions of a step whose action has variables cost, together, as
+much as those of its cheapest reachable ground instance.  A step with at
+most 16 reachable ground instances (that respect the constraints) is
+grounded at once, branching on them, just as a cheap static relation is
+proved at once; a step with none prunes the plan.  Flaw
 selection: threats first; then the open condition with the fewest
 refinements (LCFR), newest first among equals.  Threats are resolved by
 promotion, demotion and, when the threat exists only under a unification,
@@ -238,6 +244,17 @@ plan_actions(plan(As, Os, _, _, _), Steps) :-
 
 keyed_by_predecessors(Os, act(N, A), k(Count, N)-act(N, A)) :-
     aggregate_all(count, member(_ < N, Os), Count).
+
+%!  complete_plan(+Domain, +Plan) is semidet.
+%
+%   Plan has no flaw: no open precondition, no threat, no violated
+%   constraint.  Cheap (no heuristic is computed): the continuous planner
+%   tests it before it searches.
+
+complete_plan(Domain, Plan) :-
+    Plan = plan(_, _, _, [], DC),
+    check_constraints(DC, _),
+    all_threats(ctx(Domain, _, _, _, _), Plan, []).
 
 %!  condition_kind(+Domain, +Condition, -Kind) is det.
 %
@@ -460,17 +477,59 @@ relaxed_costs(Ctx, State, h(Costs, ByPI, Actions, Achievers)) :-
     % atoms became final cheapest first and were pushed on the front
     map_assoc(reverse, ByPI0, ByPI),
     assoc_to_keys(Done, Instances),
-    index_atoms(Instances, Actions),
-    achiever_counts(Ctx, Instances, Achievers).
+    index_instances(Instances, Actions),
+    assoc_to_values(Done, Effects),
+    achiever_counts(Effects, Achievers).
 
-%   Achievers: ground atom -> how many reachable ground actions add it.
-achiever_counts(Ctx, Instances, Achievers) :-
-    ctx_domain(Ctx, Domain),
-    findall(E, ( member(A, Instances),
-                 Domain:achieves(A, E),
-                 ground(E)
-               ),
-            Es),
+%   Actions: the ground instances by predicate (key PI) and by predicate,
+%   argument position and ground argument value (key PI-I-V), each list
+%   with its length, so a step is matched against the fewest candidates.
+index_instances(Instances, Actions) :-
+    findall(Key-A, ( member(A, Instances),
+                     instance_key(A, Key)
+                   ),
+            Pairs),
+    msort(Pairs, Sorted),
+    group_pairs_by_key(Sorted, Groups),
+    findall(Key-(Len-As), ( member(Key-As, Groups),
+                            length(As, Len)
+                          ),
+            Entries),
+    list_to_assoc(Entries, Actions).
+
+instance_key(A, PI) :-
+    pi_of(A, PI).
+instance_key(A, PI-I-V) :-
+    compound(A),
+    pi_of(A, PI),
+    arg(I, A, V),
+    ground(V).
+
+%   The candidate instances for A: the shortest list among its keys.
+instance_candidates(Actions, A, Candidates) :-
+    pi_of(A, PI),
+    get_assoc(PI, Actions, Len0-All),
+    findall(0-Key, ( compound(A),
+                     arg(I, A, V),
+                     ground(V),
+                     Key = PI-I-V
+                   ),
+            Keys),
+    foldl(shorter_candidates(Actions), Keys, Len0-All, _-Candidates).
+
+shorter_candidates(Actions, _-Key, Len0-C0, Len-C) :-
+    (   get_assoc(Key, Actions, Len1-C1)
+    ->  (   Len1 < Len0
+        ->  Len-C = Len1-C1
+        ;   Len-C = Len0-C0
+        )
+    ;   Len-C = 0-[]
+    ).
+
+%   Achievers: ground atom -> how many reachable ground actions add it,
+%   from the effects of each instance (the values of Done).
+achiever_counts(Effects, Achievers) :-
+    append(Effects, Es),
     msort(Es, Sorted),
     clumped(Sorted, Counts),
     list_to_assoc(Counts, Achievers).
@@ -588,9 +647,9 @@ offer_instance(Ctx, A-Cost, Q0-Done0, Q-Done) :-
     (   get_assoc(A, Done0, _)
     ->  Q = Q0,
         Done = Done0
-    ;   put_assoc(A, Done0, Cost, Done),
-        ctx_domain(Ctx, Domain),
+    ;   ctx_domain(Ctx, Domain),
         findall(E, ( Domain:achieves(A, E), ground(E) ), Es),
+        put_assoc(A, Done0, Es, Done),
         foldl(queue_atom(Cost), Es, Q0, Q)
     ).
 
@@ -643,19 +702,27 @@ step_goals_cost(Ctx, Agenda, act(N, A), H0, H) :-
     (   ground(A)
     ->  H = H0
     ;   include(goal_of_step(N), Agenda, Goals),
+        include(fluent_goal(Ctx), Goals, Fluents),
         aggregate_all(min(C), ( ground_instance(Ctx, A),
-                                goals_cost(Ctx, Goals, C)
+                                foldl(fluent_goal_cost(Ctx), Fluents, 0, C)
                               ),
                       Min),
         H is H0 + Min
     ).
 
+fluent_goal(Ctx, goal(P, _)) :-
+    classify(Ctx, P, fluent).
+
+fluent_goal_cost(Ctx, goal(P, _), H0, H) :-
+    fluent_cost(Ctx, P, C),
+    C \== inf,
+    H is H0 + C.
+
 goal_of_step(N, goal(_, M)) :-
     M == N.
 
 ground_instance(ctx(_, _, _, h(_, _, Actions, _), _), A) :-
-    pi_of(A, PI),
-    get_assoc(PI, Actions, Instances),
+    instance_candidates(Actions, A, Instances),
     member(A, Instances).
 
 goals_cost(Ctx, Goals, H) :-
@@ -950,8 +1017,34 @@ propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), Plan) :-
         Count =< Limit
     ->  member(C, Sols),
         propagate(Ctx, plan(As, Os, Ls, Agenda1, DC1), Plan)
+    ;   member(act(_, A), As),
+        \+ ground(A),
+        step_instances(Ctx, A, DC1, Instances),
+        length(Instances, Count),
+        Count =< Limit,
+        \+ forall(member(I, Instances), I =@= A)
+    ->  member(A, Instances),
+        propagate(Ctx, plan(As, Os, Ls, Agenda0, DC1), Plan)
     ;   Plan = plan(As, Os, Ls, Agenda0, DC1)
     ).
+
+%   The reachable ground instances of a step's action that respect the
+%   constraints.  A step with few of them is grounded at once, so its
+%   open conditions are costed exactly and never need separation.
+step_instances(Ctx, A, DC, Instances) :-
+    term_variables(A, Vs),
+    include(constrains(Vs), DC, Relevant),
+    findall(A, ( ground_instance(Ctx, A),
+                 check_constraints(Relevant, _)
+               ),
+            Instances).
+
+constrains(Vs, C) :-
+    term_variables(C, CVs),
+    member(V, CVs),
+    member(W, Vs),
+    V == W,
+    !.
 
                  /*******************************
                  *          ORDERINGS           *
