@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import math
+from typing import Iterable
 
 import numpy as np
 import pymunk
@@ -28,9 +29,15 @@ from .field import Field
 
 log = logging.getLogger(__name__)
 
-# Four substeps of 1/240 s: a ball at 5 m/s moves 2 cm per substep, less
-# than its radius and far less than a wall block, so nothing tunnels.
-SUBSTEPS = 4
+# Substeps per frame: enough that the ball moves at most its radius in one,
+# even if a robot hits it during the frame (which adds at most twice the
+# wheel-speed limit). Collisions are found after the move, so a ball can be
+# seen sunk into a wall by up to one substep of travel, never past its own
+# centre: it never tunnels. At least two substeps, so that robots closing
+# at 2.4 m/s move 1 cm in one. A still ball takes 2, one at the 5 m/s cap
+# 6: most frames cost half of a fixed four, with the same worst case.
+MIN_SUBSTEPS = 2
+MAX_SUBSTEPS = 6
 MAX_BALL_SPEED_MPS = 5.0
 
 _STATE_FIELDS = (batch.BodyFields.POSITION | batch.BodyFields.ANGLE
@@ -49,12 +56,21 @@ class World:
     its spin, which nobody needs).
     """
 
-    def __init__(self, field: Field, substeps: int = SUBSTEPS) -> None:
+    def __init__(self, field: Field) -> None:
         self.field = field
-        self.substeps = substeps
-        self.substep_dt_s = field.dt_s / substeps
+        self.substeps_taken = 0
         self.n_robots = 2 * field.robots_per_team
         self.nan_recoveries = 0
+        self._speed_mps = np.zeros(self.n_robots)
+        self._omega_rps = np.zeros(self.n_robots)
+        self.state = np.zeros((self.n_robots + 1, 6))
+        self._good_state = self.state.copy()
+        self._build_space()
+        self._read_state()
+
+    # ------------------------------------------------------------ building
+
+    def _build_space(self) -> None:
         space = pymunk.Space()
         space.iterations = 10
         space.collision_slop = 0.0005
@@ -69,13 +85,16 @@ class World:
         self._velocities = np.zeros((n_bodies, 3))
         self._write = batch.Buffer()
         self._write.set_float_buf(self._velocities)
-        self._speed_mps = np.zeros(self.n_robots)
-        self._omega_rps = np.zeros(self.n_robots)
-        self.state = np.zeros((self.n_robots + 1, 6))
-        self._good_state = self.state.copy()
-        self._read_state()
-
-    # ------------------------------------------------------------ building
+        # Views on the state and velocity arrays, made once: slicing them
+        # anew every frame costs as much as the arithmetic on them.
+        n = self.n_robots
+        vel, state = self._velocities, self.state
+        self._body_velocities, self._state_velocities = vel[:n + 1], state[:, 3:6]
+        self._control_vx, self._control_vy = vel[n + 1:2 * n + 1, 0], vel[n + 1:2 * n + 1, 1]
+        self._control_omega = vel[n + 1:2 * n + 1, 2]
+        self._robot_theta, self._robot_omega = state[:n, 2], state[:n, 5]
+        self._heading = np.zeros(n)
+        self._trig = np.zeros(n)
 
     def _add_walls(self) -> None:
         f = self.field
@@ -159,11 +178,25 @@ class World:
 
     def set_wheels(self, robot: int, left_mps: float, right_mps: float) -> None:
         """Command one robot's wheel speeds, clamped to the league's limit."""
+        self.set_team_wheels(robot, ((0, left_mps, right_mps),))
+
+    def set_team_wheels(self, first: int, wheels: Iterable[tuple[int, float, float]]) -> None:
+        """Command the wheel speeds (id, left m/s, right m/s) of robots
+        numbered from `first`: a whole team's command in one call, since
+        the lockstep loop takes two of them every frame."""
         vmax = self.field.max_wheel_speed_mps
-        left = min(max(left_mps, -vmax), vmax)
-        right = min(max(right_mps, -vmax), vmax)
-        self._speed_mps[robot] = (left + right) / 2.0
-        self._omega_rps[robot] = (right - left) / self.field.wheel_track_m
+        track_m = self.field.wheel_track_m
+        speed_mps, omega_rps = self._speed_mps, self._omega_rps
+        for robot_id, left_mps, right_mps in wheels:
+            # clamped to [-vmax, vmax] (as min(max(...)) would, at half its cost)
+            left = vmax if left_mps > vmax else -vmax if left_mps < -vmax else left_mps
+            right = vmax if right_mps > vmax else -vmax if right_mps < -vmax else right_mps
+            speed_mps[first + robot_id] = (left + right) / 2.0
+            omega_rps[first + robot_id] = (right - left) / track_m
+
+    def wheel_command(self, robot: int) -> tuple[float, float]:
+        """The (speed m/s, turn rate rad/s) a robot's wheels ask for now."""
+        return float(self._speed_mps[robot]), float(self._omega_rps[robot])
 
     def stop_robots(self, first: int, count: int) -> None:
         """Set the wheels of robots first..first+count-1 to zero."""
@@ -208,16 +241,25 @@ class World:
             self._read_state()
         n = self.n_robots
         state = self.state
-        vel = self._velocities
-        vel[:n + 1] = state[:, 3:6]
-        heading = state[:n, 2] + state[:n, 5] * (self.field.dt_s / 2.0)
-        vel[n + 1:2 * n + 1, 0] = self._speed_mps * np.cos(heading)
-        vel[n + 1:2 * n + 1, 1] = self._speed_mps * np.sin(heading)
-        vel[n + 1:2 * n + 1, 2] = self._omega_rps
+        f = self.field
+        ball_speed = math.hypot(state[n, 3], state[n, 4])
+        if not ball_speed < MAX_BALL_SPEED_MPS:      # also NaN: be careful
+            ball_speed = MAX_BALL_SPEED_MPS
+        substeps = min(MAX_SUBSTEPS, max(MIN_SUBSTEPS, math.ceil(
+            (ball_speed + 2.0 * f.max_wheel_speed_mps) * f.dt_s / f.ball_radius_m)))
+        np.copyto(self._body_velocities, self._state_velocities)
+        heading, trig = self._heading, self._trig
+        np.multiply(self._robot_omega, f.dt_s / 2.0, out=heading)
+        np.add(self._robot_theta, heading, out=heading)
+        np.multiply(self._speed_mps, np.cos(heading, out=trig), out=self._control_vx)
+        np.multiply(self._speed_mps, np.sin(heading, out=trig), out=self._control_vy)
+        np.copyto(self._control_omega, self._omega_rps)
         batch.set_space_bodies(self.space, _VELOCITY_FIELDS, self._write)
         space_step = self.space.step
-        for _ in range(self.substeps):
-            space_step(self.substep_dt_s)
+        substep_dt_s = f.dt_s / substeps
+        for _ in range(substeps):
+            space_step(substep_dt_s)
+        self.substeps_taken += substeps
         self._read_state()
         if not np.isfinite(state).all():
             self._recover()
@@ -237,19 +279,16 @@ class World:
         self.state[:] = now[:self.n_robots + 1]
 
     def _recover(self) -> None:
-        # A NaN must never reach a frame: go back to the last good poses, at rest.
+        # A NaN must never reach a frame. It also poisons what pymunk keeps
+        # between steps (joint and contact impulses), so the space is built
+        # anew, with every body at its last good pose, at rest; the wheel
+        # commands stay.
         self.nan_recoveries += 1
-        log.error("physics produced a non-finite state; restoring the last good frame "
+        log.error("physics produced a non-finite state; rebuilt at the last good frame "
                   "(%d recoveries so far)", self.nan_recoveries)
         good = self._good_state
+        self._build_space()
         for i, body in enumerate((*self.robots, self.ball)):
             body.position = (good[i, 0], good[i, 1])
             body.angle = good[i, 2]
-            body.velocity = (0.0, 0.0)
-            body.angular_velocity = 0.0
-        for control in self.controls:
-            control.velocity = (0.0, 0.0)
-            control.angular_velocity = 0.0
-        good[:, 3:6] = 0.0
-        self.state[:] = good
-        self._dirty = True
+        self._read_state()

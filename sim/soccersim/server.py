@@ -13,8 +13,11 @@ from __future__ import annotations
 import collections
 import json
 import logging
+import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import asdict, dataclass, field as dataclass_field
 from pathlib import Path
@@ -24,13 +27,22 @@ import zmq
 
 from . import field as fira
 from .match import Match
-from .protocol import MAX_MESSAGE_BYTES, ProtocolError, decode, encode, parse_command, parse_hello
-from .teams import POLICIES
+from .protocol import (MODES, Command, ProtocolError, decode, encode, parse_command,
+                       parse_hello, quick_command)
+from .teams import POLICIES, TEAM_CHOICES
 
 log = logging.getLogger(__name__)
 
-TEAM_CHOICES = ("external", "none", *POLICIES)
-MODES = ("lockstep", "realtime")
+DISCONNECT_BYTES = 16 * 1024 * 1024
+OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
+BUILTIN_TRANSPORTS = ("ipc", "tcp")
+# The lockstep loop calls pyzmq's backend with plain ints: the friendlier
+# layer above it wraps flags and options in enums (SNDMORE | flags on every
+# part of a send_multipart), which costs more than the libzmq call itself,
+# several times a frame.
+_get, _send, _recv = zmq.backend.Socket.get, zmq.backend.Socket.send, zmq.backend.Socket.recv
+_EVENTS, _POLLIN, _RCVMORE, _SNDMORE = (int(flag) for flag in (zmq.EVENTS, zmq.POLLIN,
+                                                                zmq.RCVMORE, zmq.SNDMORE))
 
 
 @dataclass
@@ -49,6 +61,7 @@ class ServerConfig:
     blue: str = "external"
     yellow: str = "external"
     max_wheel_speed_mps: float | None = None
+    builtin_transport: str = "ipc"    # how built-in teams connect: ipc or tcp
 
     def check(self) -> None:
         """Raise ValueError naming the first bad option."""
@@ -61,6 +74,9 @@ class ServerConfig:
         for name in ("duration_s", "frame_timeout_s"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be positive, not {getattr(self, name)}")
+        if self.builtin_transport not in BUILTIN_TRANSPORTS:
+            raise ValueError(f"--builtin-transport {self.builtin_transport!r}: expected one "
+                             f"of {', '.join(BUILTIN_TRANSPORTS)}")
         if self.start_timeout_s < 0:
             raise ValueError("start_timeout_s must not be negative")
         if not 0 <= self.port < 65536:
@@ -92,12 +108,15 @@ class TeamStats:
 
 @dataclass
 class Team:
+    """A connection that holds a side, and where it is in the frame sequence."""
+
     side: str
     identity: bytes
     name: str
     lagging: bool = False
     newest_seq: int = -1
     wants_field: bool = True
+    heard_s: float = 0.0        # sim time of its last valid message
 
 
 class Server:
@@ -122,6 +141,8 @@ class Server:
         self.builtin: list[subprocess.Popen] = []
         self.wall_s = 0.0
         self._stopping = False
+        self._started = False           # frame 0 has gone out
+        self._ipc_dir: str | None = None
 
     def stop(self) -> None:
         """Ask a running match (in another thread) to end after this frame."""
@@ -135,9 +156,9 @@ class Server:
         self.router = self.context.socket(zmq.ROUTER)
         self.router.setsockopt(zmq.LINGER, 500)
         self.router.setsockopt(zmq.ROUTER_MANDATORY, 0)
-        # Anything much over the limit is dropped by libzmq itself; what is
-        # just over it reaches decode(), which answers too_large.
-        self.router.setsockopt(zmq.MAXMSGSIZE, 4 * MAX_MESSAGE_BYTES)
+        # Up to 16 MiB reaches decode(), which answers too_large; libzmq
+        # disconnects a peer that sends more, so no one can exhaust memory.
+        self.router.setsockopt(zmq.MAXMSGSIZE, DISCONNECT_BYTES)
         self.pub = self.context.socket(zmq.PUB)
         self.pub.setsockopt(zmq.LINGER, 500)
         self._poller = zmq.Poller()
@@ -147,6 +168,16 @@ class Server:
         if observer_port is None:
             observer_port = self.config.port + 1 if self.config.port else 0
         self.observer_endpoint = self._bind(self.pub, host, observer_port)
+        self.builtin_endpoint = self.team_endpoint
+        wants_builtin = any(getattr(self.config, side) in POLICIES for side in fira.SIDES)
+        if wants_builtin and self.config.builtin_transport == "ipc":
+            # The built-in teams are our own children on this machine: a
+            # Unix socket in a private directory, bound by the same ROUTER,
+            # halves the round trip of loopback TCP. Same protocol, same
+            # checks; outside teams use the TCP endpoint.
+            self._ipc_dir = tempfile.mkdtemp(prefix="soccersim-")
+            self.builtin_endpoint = f"ipc://{self._ipc_dir}/teams"
+            self.router.bind(self.builtin_endpoint)
         return self.team_endpoint, self.observer_endpoint
 
     @staticmethod
@@ -160,7 +191,7 @@ class Server:
             policy = getattr(self.config, side)
             if policy in POLICIES:
                 self.builtin.append(subprocess.Popen(
-                    [sys.executable, "-m", "soccersim", "team", "--connect", self.team_endpoint,
+                    [sys.executable, "-m", "soccersim", "team", "--connect", self.builtin_endpoint,
                      "--side", side, "--policy", policy],
                     env=_child_env()))
 
@@ -182,12 +213,16 @@ class Server:
             if socket is not None:
                 socket.close()
         self.router = self.pub = None
+        if self._ipc_dir is not None:
+            shutil.rmtree(self._ipc_dir, ignore_errors=True)
+            self._ipc_dir = None
 
     # ------------------------------------------------------------ messages
 
     def _send(self, identity: bytes, message: dict[str, Any] | bytes) -> None:
         payload = message if isinstance(message, bytes) else encode(message)
-        self.router.send_multipart([identity, payload])
+        _send(self.router, identity, _SNDMORE)
+        _send(self.router, payload, 0)
 
     def _reject(self, identity: bytes, error: ProtocolError) -> None:
         self.rejected += 1
@@ -216,8 +251,11 @@ class Server:
         router = self.router
         deadline = time.monotonic() + timeout_s
         while True:
-            while router.getsockopt(zmq.EVENTS) & zmq.POLLIN:
-                self._handle(router.recv_multipart())
+            while _get(router, _EVENTS) & _POLLIN:
+                parts = [_recv(router)]
+                while _get(router, _RCVMORE):
+                    parts.append(_recv(router))
+                self._handle(parts)
             remaining_s = deadline - time.monotonic()
             if remaining_s <= 0 or not self._poller.poll(max(1, int(remaining_s * 1000 + 0.999))):
                 return
@@ -229,6 +267,12 @@ class Server:
                                                                f"not {len(parts) - 1}"))
             return
         try:
+            team = self._team_of(identity)
+            if team is not None:
+                command = quick_command(parts[1], team.side, self.field.robots_per_team)
+                if command is not None and command.seq <= self.match.seq:
+                    self._apply(team, command)
+                    return
             message = decode(parts[1])
             kind = message["type"]
             if kind == "hello":
@@ -241,6 +285,11 @@ class Server:
                 self._bye(identity)
         except ProtocolError as error:
             self._reject(identity, error)
+        except Exception as error:
+            # A message that trips a bug here must still not stop the match.
+            log.exception("internal error on a message from %r", identity)
+            self._reject(identity, ProtocolError(
+                "bad_schema", f"the simulator could not handle this message ({error!r})"))
 
     def _hello(self, identity: bytes, message: dict[str, Any]) -> None:
         hello = parse_hello(message)
@@ -250,9 +299,16 @@ class Server:
                                               f"send bye first")
         holder = self.teams.get(hello.side)
         if holder is not None and holder.identity != identity:
-            raise ProtocolError("side_taken", f"{hello.side} is already played by "
-                                              f"{holder.name!r}")
-        team = Team(hello.side, identity, hello.name)
+            # A team that died without a bye must not hold its side for
+            # ever: once it is not waited for, or silent for the time after
+            # which its robots stop, a new connection may take the side.
+            if not (holder.lagging
+                    or self.match.t_s - holder.heard_s >= fira.SILENCE_STOP_S - 1e-9):
+                raise ProtocolError("side_taken", f"{hello.side} is already played by "
+                                                  f"{holder.name!r}")
+            log.info("%s (%s) is silent: %s takes the side over", hello.side, holder.name,
+                     hello.name)
+        team = Team(hello.side, identity, hello.name, heard_s=self.match.t_s)
         self.teams[hello.side] = team
         stats = self.stats[hello.side]
         stats.name = hello.name
@@ -260,7 +316,7 @@ class Server:
         log.info("%s joined as %s at t=%.3f s", hello.name, hello.side, self.match.t_s)
         self._send(identity, {"type": "welcome", "side": hello.side, "mode": self.config.mode,
                               "field": self.field.to_json()})
-        if self.match.seq > 0 or self.config.mode == "realtime":
+        if self._started:
             self._send_frame(team, self.match.frame_json(with_field=True).encode())
 
     def _command(self, identity: bytes, message: dict[str, Any]) -> None:
@@ -268,10 +324,14 @@ class Server:
         if team is None:
             raise ProtocolError("not_registered", "send hello before commands")
         command = parse_command(message, team.side, self.field.robots_per_team)
-        stats = self.stats[team.side]
         if command.seq > self.match.seq:
             raise ProtocolError("bad_schema", f"command.seq {command.seq} answers a frame not "
                                               f"sent yet (newest is {self.match.seq})", command.seq)
+        self._apply(team, command)
+
+    def _apply(self, team: Team, command: Command) -> None:
+        """Take a checked command for a frame already sent."""
+        stats = self.stats[team.side]
         if command.seq < team.newest_seq:
             stats.stale_commands += 1
             return
@@ -280,6 +340,7 @@ class Server:
             stats.late_commands += 1
         team.newest_seq = command.seq
         team.lagging = False
+        team.heard_s = self.match.t_s
         self.match.set_wheels(team.side, command.wheels)
 
     def _bye(self, identity: bytes) -> None:
@@ -305,9 +366,23 @@ class Server:
                 self._send_frame(team, with_field)
             else:
                 self._send_frame(team, payload)
-        self.pub.send(payload)
-        for sink in self.sinks:
-            sink.frame(self.match, text)
+        if self.match.seq % OBSERVER_FIELD_EVERY == 0:
+            # observers cannot ask for the geometry: they get it regularly
+            with_field = with_field or self.match.frame_json(with_field=True).encode()
+            self.pub.send(with_field)
+        else:
+            self.pub.send(payload)
+        for sink in list(self.sinks):
+            try:
+                sink.frame(self.match, text)
+            except Exception:
+                # A full disk or a lost window must not stop the match.
+                log.exception("dropping the frame sink %s", type(sink).__name__)
+                self.sinks.remove(sink)
+                try:
+                    sink.close()
+                except Exception:
+                    log.exception("closing the dropped sink failed too")
 
     # ------------------------------------------------------------ running
 
@@ -327,6 +402,7 @@ class Server:
     def run(self) -> dict[str, Any]:
         """Play the match to its end; return the result."""
         self.wait_for_teams()
+        self._started = True
         start = time.monotonic()
         if self.config.mode == "lockstep":
             self._run_lockstep()
@@ -401,7 +477,7 @@ class Server:
 
 
 def _child_env() -> dict[str, str]:
-    import os
+    """The environment of a built-in team: this package importable."""
     env = dict(os.environ)
     package_dir = str(Path(__file__).resolve().parent.parent)
     env["PYTHONPATH"] = package_dir + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")

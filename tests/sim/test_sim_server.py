@@ -28,6 +28,15 @@ def play_frames(team, count, policy=idle, side="yellow"):
     return frames
 
 
+def join_both(served, client, yellow_name="test", blue_name="test"):
+    """Yellow and blue join, in that order; return their clients."""
+    yellow = client(served.team_endpoint)
+    yellow.hello("yellow", yellow_name)
+    blue = client(served.team_endpoint)
+    blue.hello("blue", blue_name)
+    return yellow, blue
+
+
 def test_welcome_then_frames_with_the_field_once(serve, client):
     served = serve(duration_s=2.0, blue="none")
     team = client(served.team_endpoint)
@@ -65,11 +74,15 @@ def test_observers_see_the_same_frames(serve, client):
                 break
         by_seq = {f["seq"]: f for f in frames}
         assert seen and seen[-1]["seq"] == frames[-1]["seq"]
+        # observers get the geometry once a second of sim time
+        assert all(("field" in f) == (f["seq"] % 60 == 0) for f in seen)
+        assert seen[-1]["field"]["length_m"] == 2.2
         for frame in seen:
             if frame["seq"] in by_seq:
-                mine = dict(by_seq[frame["seq"]])
+                mine, theirs = dict(by_seq[frame["seq"]]), dict(frame)
                 mine.pop("field", None)
-                assert frame == mine
+                theirs.pop("field", None)
+                assert theirs == mine
     finally:
         observer.close()
 
@@ -139,6 +152,7 @@ BAD_INPUTS = [
      b'{"id": 1, "left": NaN, "right": 1}]}', "bad_speed"),
     (b'{"type": "command", "seq": 1, "wheels": [], "pad": "' + b"x" * MAX_MESSAGE_BYTES + b'"}',
      "too_large"),
+    (b'{"type": "bye", "pad": "' + b"y" * (1024 * 1024) + b'"}', "too_large"),
     (b'{"type": "hello", "side": "green", "name": "x", "protocol": 1}', "bad_schema"),
     (b'{"type": "hello", "side": "blue", "name": "x", "protocol": 2}', "bad_schema"),
 ]
@@ -147,11 +161,9 @@ BAD_INPUTS = [
 @pytest.mark.parametrize("raw,code", BAD_INPUTS, ids=[c + str(i) for i, (_, c) in
                                                      enumerate(BAD_INPUTS)])
 def test_bad_input_is_rejected_while_the_match_goes_on(serve, client, raw, code):
-    served = serve(duration_s=30.0)
-    good = client(served.team_endpoint)
-    good.hello("yellow", "good")
-    bad = client(served.team_endpoint)
-    bad.hello("blue", "bad")
+    # blue (the bad client) answers no frame: not waited for after 50 ms
+    served = serve(duration_s=30.0, frame_timeout_s=0.05)
+    good, bad = join_both(served, client, "good", "bad")
     before = play_frames(good, 3)
     bad.socket.send(raw)
     error = bad.recv_type("error")
@@ -171,11 +183,8 @@ def test_bad_input_is_rejected_while_the_match_goes_on(serve, client, raw, code)
 
 
 def test_every_bad_input_in_one_match_one_by_one(serve, client):
-    served = serve(duration_s=60.0)
-    good = client(served.team_endpoint)
-    good.hello("yellow", "good")
-    bad = client(served.team_endpoint)
-    bad.hello("blue", "bad")
+    served = serve(duration_s=60.0, frame_timeout_s=0.05)
+    good, bad = join_both(served, client, "good", "bad")
     seq = play_frames(good, 1)[-1]["seq"]
     for raw, code in BAD_INPUTS:
         bad.socket.send(raw)
@@ -207,6 +216,29 @@ def test_a_side_already_held_is_refused(serve, client):
     assert served.server.unregistered_errors == {"side_taken": 1, "not_registered": 1}
 
 
+def play_both(yellow, blue, blue_seq, count, wheels):
+    """Blue has answered frame blue_seq; let yellow catch up to it, then play
+    `count` frames in lockstep with both. Return yellow's last frame."""
+    frame = {"seq": -1}
+    while frame["seq"] < blue_seq:
+        frame = yellow.recv_type("frame")
+        yellow.command(frame["seq"], idle(frame, "yellow", MIDDLE))
+    if frame["seq"] == blue_seq + 1:
+        # blue joined while the server waited for yellow's answer to the
+        # frame before: the one yellow has now is blue's next
+        mine = blue.recv_type("frame")
+        assert mine["seq"] == frame["seq"]
+        blue.command(mine["seq"], wheels)
+    assert frame["seq"] in (blue_seq, blue_seq + 1)
+    for _ in range(count):
+        frame = yellow.recv_type("frame")
+        yellow.command(frame["seq"], idle(frame, "yellow", MIDDLE))
+        mine = blue.recv_type("frame")
+        assert mine["seq"] == frame["seq"]         # lockstep waits for blue too
+        blue.command(mine["seq"], wheels)
+    return frame
+
+
 def test_a_team_joins_late_leaves_and_rejoins(serve, client):
     served = serve(duration_s=30.0, blue="none")
     yellow = client(served.team_endpoint)
@@ -218,13 +250,7 @@ def test_a_team_joins_late_leaves_and_rejoins(serve, client):
     frame = blue.recv_type("frame")           # the current frame, with the field
     assert "field" in frame and frame["seq"] >= 29
     blue.command(frame["seq"], [(0, 0.8, 0.8)])
-    # lockstep now waits for blue too: answer every frame for a second
-    for _ in range(60):
-        frame = yellow.recv_type("frame")
-        yellow.command(frame["seq"], idle(frame, "yellow", MIDDLE))
-        mine = blue.recv_type("frame")
-        assert mine["seq"] == frame["seq"]
-        blue.command(mine["seq"], [(0, 0.8, 0.8)])
+    frame = play_both(yellow, blue, frame["seq"], 60, [(0, 0.8, 0.8)])
     assert moving_robot0([frame])[0] == pytest.approx(0.8, rel=0.05)
     blue.send({"type": "bye"})
     frames = play_frames(yellow, 60)          # the side is free, robots stop
@@ -234,14 +260,8 @@ def test_a_team_joins_late_leaves_and_rejoins(serve, client):
     frame = blue.recv_type("frame")
     assert "field" in frame
     blue.command(frame["seq"], [(0, -0.5, -0.5)])
-    frames = []
-    for _ in range(60):
-        f = yellow.recv_type("frame")
-        yellow.command(f["seq"], idle(f, "yellow", MIDDLE))
-        mine = blue.recv_type("frame")
-        blue.command(mine["seq"], [(0, -0.5, -0.5)])
-        frames.append(f)
-    assert frames[-1]["robots"][0]["vx"] == pytest.approx(-0.5, rel=0.05)
+    frame = play_both(yellow, blue, frame["seq"], 60, [(0, -0.5, -0.5)])
+    assert frame["robots"][0]["vx"] == pytest.approx(-0.5, rel=0.05)
     stats = served.server.stats["blue"]
     assert stats.joins == 2 and stats.name == "back"
     assert stats.timeouts == 0
@@ -249,10 +269,7 @@ def test_a_team_joins_late_leaves_and_rejoins(serve, client):
 
 def test_a_silent_team_is_not_waited_for_and_its_robots_stop(serve, client):
     served = serve(duration_s=30.0, frame_timeout_s=0.05)
-    yellow = client(served.team_endpoint)
-    yellow.hello("yellow")
-    blue = client(served.team_endpoint)
-    blue.hello("blue")
+    yellow, blue = join_both(served, client)
     frame = blue.recv_type("frame")
     blue.command(frame["seq"], [(0, 1.0, 1.0)])
     # blue says nothing more; yellow keeps answering
@@ -282,3 +299,66 @@ def test_realtime_steps_with_the_newest_command(serve, client):
     assert elapsed_s > 0.9                      # paced by the wall clock
     assert frames[-1]["robots"][0]["vx"] == pytest.approx(0.7, rel=0.05)
     assert served.server.stats["blue"].stale_commands > 20
+
+
+def test_a_crashed_team_can_be_replaced(serve, client):
+    served = serve(duration_s=30.0, frame_timeout_s=0.05)
+    yellow = client(served.team_endpoint)
+    yellow.hello("yellow")
+    dead = client(served.team_endpoint)
+    dead.hello("blue", "crashed")
+    frame = dead.recv_type("frame")
+    dead.command(frame["seq"], [(0, 0.5, 0.5)])
+    dead.close()                              # gone, without a bye
+    play_frames(yellow, 40)                   # more than 0.5 s of sim time
+    fresh = client(served.team_endpoint)
+    assert fresh.hello("blue", "restarted")["side"] == "blue"
+    assert served.server.stats["blue"].name == "restarted"
+    assert served.server.stats["blue"].joins == 2
+
+
+class BrokenSink:
+    """A frame sink that fails on its fifth frame, like a log on a full disk."""
+
+    def __init__(self) -> None:
+        self.frames = 0
+        self.closed = False
+
+    def frame(self, match, text) -> None:
+        self.frames += 1
+        if self.frames == 5:
+            raise OSError("No space left on device")
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_a_failing_sink_is_dropped_and_the_match_goes_on(serve, client):
+    sink = BrokenSink()
+    served = serve(duration_s=1.0, blue="none")
+    served.server.sinks.append(sink)
+    team = client(served.team_endpoint)
+    team.hello("yellow")
+    frames = play_frames(team, 100)
+    assert frames[-1]["play_mode"] == "end" and frames[-1]["seq"] == 60
+    assert sink.frames == 5 and sink.closed
+
+
+def test_a_message_that_trips_a_bug_is_answered_and_the_match_goes_on(serve, client):
+    served = serve(duration_s=30.0, frame_timeout_s=0.05)
+    match = served.server.match
+    real_set_wheels = match.set_wheels
+
+    def set_wheels(side, wheels):
+        if side == "blue":
+            raise KeyError("a bug")
+        real_set_wheels(side, wheels)
+
+    match.set_wheels = set_wheels
+    yellow, blue = join_both(served, client)
+    frame = blue.recv_type("frame")
+    blue.command(frame["seq"], [(0, 1.0, 1.0)])
+    error = blue.recv_type("error")
+    assert error["code"] == "bad_schema" and "could not handle" in error["reason"]
+    frames = play_frames(yellow, 30)
+    assert frames[-1]["seq"] == frames[0]["seq"] + 29

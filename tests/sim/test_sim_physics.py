@@ -10,7 +10,7 @@ import pytest
 
 from soccersim import field as fira
 from soccersim.field import MIDDLE, SMALL, field_for
-from soccersim.physics import World
+from soccersim.physics import MAX_BALL_SPEED_MPS as MAX_BALL_SPEED, World
 
 TRACK = MIDDLE.wheel_track_m
 
@@ -154,7 +154,7 @@ def test_robots_at_full_speed_against_the_walls_stay_inside(field):
     vmax = field.max_wheel_speed_mps
     # Half a robot minus a little solver slop, which pymunk allows on contact.
     robot_margin_m = field.robot_size_m / 2 * 0.9 - 0.005
-    ball_margin_m = field.ball_radius_m - 0.004
+    ball_margin_m = 0.0        # centre inside the walls: see the next test
     steps = 10_000 if field is MIDDLE else 3_000
     for step in range(steps):
         if step % 300 == 0:
@@ -178,3 +178,52 @@ def test_robots_at_full_speed_against_the_walls_stay_inside(field):
         bx, by = state[n, 0:2]
         assert inside_field(field, bx, by, ball_margin_m), (step, state[n])
     assert world.nan_recoveries == 0
+
+
+def test_a_ball_at_top_speed_never_leaves_the_field():
+    # Fired at the cap from a ring of points in every direction: at walls,
+    # corners, goal posts and the robots standing in its way. It may sink
+    # into a wall by one substep of travel (at most its radius, by the
+    # substep rule), so its centre never crosses a wall face.
+    world = World(MIDDLE)
+    for i in range(world.n_robots):
+        world.place_robot(i, -0.8 + 0.18 * i, 0.35 * (-1) ** i, 0.3 * i)
+    margin_m = 0.0
+    for k in range(96):
+        angle = 2 * math.pi * k / 96
+        world.place_ball(0.3 * math.cos(3 * angle), 0.25 * math.sin(5 * angle))
+        world.ball.velocity = (MAX_BALL_SPEED * math.cos(angle), MAX_BALL_SPEED * math.sin(angle))
+        world.sync()
+        for step in range(90):
+            world.step()
+            bx, by = world.state[world.n_robots, 0:2]
+            assert inside_field(MIDDLE, bx, by, margin_m), (k, step, bx, by)
+    assert world.nan_recoveries == 0
+
+
+def test_a_non_finite_state_never_reaches_a_frame():
+    import json
+
+    from soccersim.match import Match
+
+    match = Match(MIDDLE, match_s=60.0)
+    for _ in range(10):
+        match.step()
+    before = match.world.state.copy()
+    match.world.ball.velocity = (float("nan"), 0.0)      # as a solver blow-up would
+    match.world.sync()
+    match.step()
+    assert match.world.nan_recoveries == 1
+    assert np.isfinite(match.world.state).all()
+    # back at the last good poses, at rest
+    assert np.array_equal(match.world.state[:, 0:3], before[:, 0:3])
+    assert not match.world.state[:, 3:6].any()
+
+    def no_constants(name):
+        raise AssertionError(f"{name} in a frame")
+
+    frame = json.loads(match.frame_json(), parse_constant=no_constants)
+    assert frame["ball"]["vx"] == 0.0
+    for _ in range(30):                                    # and play goes on
+        match.step()
+    assert match.world.nan_recoveries == 1
