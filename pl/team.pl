@@ -356,7 +356,10 @@ message_to_codes(E, Codes) :-
 
 message_to_codes_(E, Codes) :-
     '$messages':translate_message(E, Lines, []),
-    with_output_to(codes(Codes), print_message_lines(current_output, '', Lines)).
+    with_output_to(codes(Codes0), print_message_lines(current_output, '', Lines)),
+    string_codes(S0, Codes0),
+    split_string(S0, "", "\n", [S]),
+    string_codes(S, Codes).
 
 handle_message(Msg, State0, State) :-
     (   is_dict(Msg),
@@ -426,9 +429,11 @@ field_players(Players, Names) :-
 
 frame(Frame, State0, State) :-
     get_time(T0),
-    (   catch(frame_world(Frame, State0.side, World), E,
-              ( skip(State0, E, State), fail ))
-    ->  world_beliefs(World, State0.memory, Beliefs, Memory),
+    catch(frame_world(Frame, State0.side, World0), E, true),
+    (   nonvar(E)
+    ->  skip(State0, E, State)
+    ;   World = World0,
+        world_beliefs(World, State0.memory, Beliefs, Memory),
         State1 = State0.put(memory, Memory),
         safe_decide(World, Beliefs, State1, State2, Wheels),
         zmq_send_json(State2.socket,
@@ -442,7 +447,6 @@ frame(Frame, State0, State) :-
         ->  State = State4.put(done, true)
         ;   State = State4
         )
-    ;   true
     ).
 
 %   Whatever goes wrong deciding, the frame is answered: a fault in the
