@@ -87,7 +87,6 @@ domain_counter(0).
 pddl_load(DomainFile, ProblemFile, Domain, State, Goals) :-
     pddl_read_domain(DomainFile, DomainAst),
     pddl_read_problem(ProblemFile, ProblemAst),
-    check_domain(DomainAst),
     check_problem(DomainAst, ProblemAst),
     compile_task(DomainAst, ProblemAst, Domain, State, Goals).
 
@@ -110,8 +109,9 @@ pddl_unload(Domain) :-
 %!  pddl_read_domain(+File, -Ast) is det.
 %
 %   Parse a PDDL domain file into its syntax tree:
-%   domain(Name, Requirements, Types, Constants, Predicates, Actions).
-%   No semantic check beyond the grammar and the requirements.
+%   domain(Name, Requirements, Types, Constants, Predicates, Actions),
+%   and check it: every type, predicate, constant and variable used is
+%   declared, arities match, nothing is declared twice.
 %
 %   @error error(pddl(Message), pos(File, Line, Col)).
 
@@ -119,14 +119,17 @@ pddl_read_domain(File, Ast) :-
     file_items(File, Item),
     (   Item = l(Items, _),
         Items = [n(define, _)|_]
-    ->  phrase(domain_def(Ast), Items)
+    ->  once(phrase(domain_def(Ast), Items)),
+        check_domain(Ast)
     ;   expected_item('(define (domain NAME) ...)', Item)
     ).
 
 %!  pddl_read_problem(+File, -Ast) is det.
 %
 %   Parse a PDDL problem file into its syntax tree:
-%   problem(Name, DomainName, Objects, Init, Goal).
+%   problem(Name, DomainName, Objects, Init, Goal).  Only the grammar is
+%   checked: the names it uses are checked against a domain by
+%   pddl_load/5.
 %
 %   @error error(pddl(Message), pos(File, Line, Col)).
 
@@ -134,7 +137,7 @@ pddl_read_problem(File, Ast) :-
     file_items(File, Item),
     (   Item = l(Items, _),
         Items = [n(define, _)|_]
-    ->  phrase(problem_def(Ast), Items)
+    ->  once(phrase(problem_def(Ast), Items))
     ;   expected_item('(define (problem NAME) ...)', Item)
     ).
 
@@ -402,7 +405,7 @@ requirements([req(R, P)|Rs]) -->
     { check_requirement(R, P) },
     requirements(Rs).
 requirements([]) -->
-    end,
+    [end(_)],
     !.
 requirements(_) -->
     expected('a requirement such as :strips').
@@ -464,7 +467,7 @@ typed_names(Kind, Pending, Typed) -->
     { reverse_typed(Pending, Type, Typed, Rest) },
     typed_names(Kind, [], Rest).
 typed_names(_, Pending, Typed) -->
-    end,
+    [end(_)],
     !,
     { reverse_typed(Pending, object, Typed, []) }.
 typed_names(name, _, _) -->
@@ -498,7 +501,7 @@ predicate_decls([pred(Name, Args, P)|Ps]) -->
     { phrase(predicate_decl(Name, Args), Items) },
     predicate_decls(Ps).
 predicate_decls([]) -->
-    end,
+    [end(_)],
     !.
 predicate_decls(_) -->
     expected('a predicate declaration (NAME ?ARG ...)').
@@ -589,7 +592,7 @@ gd_conjuncts([Lits|Litss]) -->
     { gd_list(Items, P, Lits) },
     gd_conjuncts(Litss).
 gd_conjuncts([]) -->
-    end,
+    [end(_)],
     !.
 gd_conjuncts(_) -->
     expected('a condition (...) or '')''').
@@ -630,7 +633,7 @@ terms([T|Ts]) -->
     !,
     terms(Ts).
 terms([]) -->
-    end,
+    [end(_)],
     !.
 terms(_) -->
     expected('a term ?VAR or NAME, or '')''').
@@ -686,7 +689,7 @@ effect_conjuncts([Effs|Effss]) -->
     { effect_list(Items, P, Effs) },
     effect_conjuncts(Effss).
 effect_conjuncts([]) -->
-    end,
+    [end(_)],
     !.
 effect_conjuncts(_) -->
     expected('an effect (...) or '')''').
@@ -779,7 +782,7 @@ init_atoms([Atom|Atoms]) -->
     { init_atom(Items, P, Atom) },
     init_atoms(Atoms).
 init_atoms([]) -->
-    end,
+    [end(_)],
     !.
 init_atoms(_) -->
     expected('a ground atom (PREDICATE NAME ...) or '')''').
@@ -926,15 +929,17 @@ check_parameter(TypeA, typed(V, Type, P), Seen, [V-P|Seen]) :-
 pairs_of_params(Params, Vars) :-
     findall(V-Type, member(typed(V, Type, _), Params), Vars).
 
-check_literal(Decls, Vars, Where, lit(_, Atom)) :-
-    check_atom(Decls, Vars, Where, Atom).
-check_literal(Decls, Vars, Where, eq(_, T1, T2, _)) :-
-    check_term(Decls, Vars, Where, T1, _),
-    check_term(Decls, Vars, Where, T2, _).
+check_literal(Decls, Vars, Where, Lit) :-
+    literal_check(Lit, Decls, Vars, Where).
 
-check_effect(Decls, Vars, Name, add(Atom)) :-
-    check_atom(Decls, Vars, in(Name, effect), Atom).
-check_effect(Decls, Vars, Name, del(Atom)) :-
+literal_check(lit(_, Atom), Decls, Vars, Where) :-
+    check_atom(Decls, Vars, Where, Atom).
+literal_check(eq(_, T1, T2, _), Decls, Vars, Where) :-
+    term_check(T1, Decls, Vars, Where, _),
+    term_check(T2, Decls, Vars, Where, _).
+
+check_effect(Decls, Vars, Name, Eff) :-
+    arg(1, Eff, Atom),
     check_atom(Decls, Vars, in(Name, effect), Atom).
 
 %   check_atom(+Decls, +Vars, +Where, +Atom)
@@ -962,7 +967,10 @@ check_atom(Decls, Vars, Where, atom(Pred, Terms, P)) :-
     ;   true
     ).
 
-check_term(_, Vars, Where, var(V, P), Type) :-
+check_term(Decls, Vars, Where, Term, Type) :-
+    term_check(Term, Decls, Vars, Where, Type).
+
+term_check(var(V, P), _, Vars, Where, Type) :-
     (   Vars == ground
     ->  atom_concat(?, V, Text),
         throw(error(pddl(expected('a ground atom (objects only)', Text)), P))
@@ -970,7 +978,7 @@ check_term(_, Vars, Where, var(V, P), Type) :-
     ->  true
     ;   throw(error(pddl(unbound_variable(V, Where)), P))
     ).
-check_term(decls(_, _, ObjA), _, _, obj(Name, P), Type) :-
+term_check(obj(Name, P), decls(_, _, ObjA), _, _, Type) :-
     (   get_assoc(Name, ObjA, obj(Type, _))
     ->  true
     ;   throw(error(pddl(undeclared(object, Name)), P))
@@ -1098,8 +1106,9 @@ predicate_functors(Preds, Changed, Negated, TypeA, names(PredA, NegA, TypeFA)) :
     list_to_assoc(TypePairs, TypeFA).
 
 predicate_functor(Changed, pred(Name, Args, _), t(Taken, Pairs),
-                  t(Taken, [Name-pred(Name, Kind, Arity)|Pairs])) :-
+                  t(Taken, [Name-pred(F, Kind, Arity)|Pairs])) :-
     length(Args, Arity),
+    fresh_functor(Name, Arity, [], F),
     (   memberchk(Name, Changed)
     ->  Kind = fluent
     ;   Kind = static
@@ -1116,8 +1125,15 @@ type_functor(Type, t(Taken0, Pairs), t(Taken, [Type-F|Pairs])) :-
     fresh_functor(Type, 1, Taken0, F),
     Taken = [F/1|Taken0].
 
+% A relation may not take the name of a Prolog built-in either: the
+% planner calls static relations and tests in the domain module.
 fresh_functor(F0, Arity, Taken, F) :-
-    (   memberchk(F0/Arity, Taken)
+    (   (   memberchk(F0/Arity, Taken)
+        ;   functor(Head, F0, Arity),
+            predicate_property(system:Head, defined)
+        ;   memberchk(F0/Arity, [preconditions/2, achieves/2, deletes/2,
+                                 static/1, (<<)/2, (<-)/2])
+        )
     ->  atom_concat(F0, '_', F1),
         fresh_functor(F1, Arity, Taken, F)
     ;   F = F0
@@ -1246,28 +1262,32 @@ param_in_atoms(V, Pre, Eff) :-
     memberchk(var(V, _), Terms),
     !.
 
+% An add of a negated p deletes not-p, a delete of p adds not-p; those
+% come after the action's own effects.
 effects(Eff, Names, VarA, Adds, Deletes) :-
-    Names = names(_, NegA, _),
-    foldl(effect_terms(Names, NegA, VarA), Eff, a([], []), a(Adds0, Deletes0)),
-    list_to_set(Adds0, Adds),
-    list_to_set(Deletes0, Deletes).
+    effect_terms(Eff, add, Names, VarA, Adds0, NegDels),
+    effect_terms(Eff, del, Names, VarA, Dels0, NegAdds),
+    append(Adds0, NegAdds, Adds1),
+    append(Dels0, NegDels, Dels1),
+    list_to_set(Adds1, Adds),
+    list_to_set(Dels1, Deletes).
 
-% An add of a negated p deletes not-p, a delete of p adds not-p.
-effect_terms(Names, NegA, VarA, E, a(As0, Ds0), a(As, Ds)) :-
-    E =.. [Kind, Atom],
-    literal_term(lit(+, Atom), Names, VarA, Term, _),
-    Atom = atom(Pred, _, _),
-    (   get_assoc(Pred, NegA, _)
-    ->  literal_term(lit(-, Atom), Names, VarA, Neg, _),
-        Extra = [Neg]
-    ;   Extra = []
+effect_terms([], _, _, _, [], []).
+effect_terms([E|Es], Kind, Names, VarA, Terms, Negs) :-
+    (   E =.. [Kind, Atom]
+    ->  literal_term(lit(+, Atom), Names, VarA, Term, _),
+        Terms = [Term|Terms1],
+        Atom = atom(Pred, _, _),
+        Names = names(_, NegA, _),
+        (   get_assoc(Pred, NegA, _)
+        ->  literal_term(lit(-, Atom), Names, VarA, Neg, _),
+            Negs = [Neg|Negs1]
+        ;   Negs = Negs1
+        )
+    ;   Terms = Terms1,
+        Negs = Negs1
     ),
-    (   Kind == add
-    ->  As = [Term|As0],
-        append(Extra, Ds0, Ds)
-    ;   Ds = [Term|Ds0],
-        append(Extra, As0, As)
-    ).
+    effect_terms(Es, Kind, Names, VarA, Terms1, Negs1).
 
 assoc_to_objects(ObjA, ObjectTypes) :-
     assoc:assoc_to_list(ObjA, Pairs),
@@ -1304,8 +1324,9 @@ ground_atom(Names, atom(Pred, Terms, _), Term) :-
     literal_term(lit(+, atom(Pred, Terms, _)), Names, VarA, Term, _).
 
 is_static_atom(names(PredA, _, _), Term) :-
-    functor(Term, F, _),
-    get_assoc(F, PredA, pred(F, static, _)).
+    functor(Term, F, N),
+    assoc:gen_assoc(_, PredA, pred(F, static, N)),
+    !.
 
 %   complement_atoms(+Universe, +Names, +TrueAtoms, -Pairs)
 %
@@ -1339,10 +1360,13 @@ type_facts(ObjectTypes, TypeA, names(_, _, TypeFA), Facts) :-
             Facts0),
     sort(Facts0, Facts).
 
-goal_atom(Names, lit(Sign, Atom), Term) :-
+goal_atom(Names, Lit, Term) :-
+    literal_goal(Lit, Names, Term).
+
+literal_goal(lit(Sign, Atom), Names, Term) :-
     empty_assoc(VarA),
     literal_term(lit(Sign, Atom), Names, VarA, Term, _).
-goal_atom(_, eq(Sign, obj(X, _), obj(Y, _), _), Term) :-
+literal_goal(eq(Sign, obj(X, _), obj(Y, _), _), _, Term) :-
     (   X == Y
     ->  Holds = (+)
     ;   Holds = (-)
@@ -1358,13 +1382,38 @@ static_goal_holds(Names, Statics, Goal) :-
     is_static_atom(Names, Goal),
     memberchk(Goal, Statics).
 
+%   Every static relation is also declared a dynamic predicate of the
+%   module: pop.pl proves an instance no `<<` clause matches by calling
+%   it in the domain module, which must then fail, not raise an existence
+%   error.  A static relation with no facts at all (a type with no
+%   objects, a static predicate false everywhere) is declared with
+%   static/1, as pop.pl asks.
+declare_statics(M, names(PredA, NegA, TypeFA), Statics) :-
+    findall(F/N, ( assoc:gen_assoc(_, PredA, pred(F, static, N))
+                 ; assoc:gen_assoc(P, NegA, F),
+                   assoc:gen_assoc(P, PredA, pred(_, static, N))
+                 ; assoc:gen_assoc(_, TypeFA, F),
+                   N = 1
+                 ), PIs0),
+    sort(PIs0, PIs),
+    forall(member(F/N, PIs),
+           (   dynamic(M:F/N),
+               (   member(S, Statics),
+                   functor(S, F, N)
+               ->  true
+               ;   assertz(M:static(F/N))
+               )
+           )).
+
 assert_module(M, Names, Actions, Statics, ObjectTypes, Universe) :-
+    declare_metadata(M),
     forall(member(action(_, A, Ps, Adds, Dels), Actions),
            ( assertz(M:preconditions(A, Ps)),
              forall(member(E, Adds), assertz(M:achieves(A, E))),
              forall(member(E, Dels), assertz(M:deletes(A, E)))
            )),
     forall(member(S, Statics), assertz(M:(S << true))),
+    declare_statics(M, Names, Statics),
     Names = names(PredA, _, _),
     assoc:assoc_to_list(PredA, PredPairs),
     forall(member(Name-pred(F, Kind, Arity), PredPairs),
@@ -1379,6 +1428,12 @@ assert_module(M, Names, Actions, Statics, ObjectTypes, Universe) :-
            assertz(M:pddl_complement(Term, Neg))),
     forall(member(O-_, ObjectTypes), assertz(M:pddl_object(O))),
     assertz(M:pddl_compiled).
+
+% The text interface asks these of every compiled domain.
+declare_metadata(M) :-
+    forall(member(PI, [pddl_predicate/4, pddl_complement/2, pddl_action_name/3,
+                       pddl_object/1, static/1]),
+           dynamic(M:PI)).
 
 
                  /*******************************
@@ -1459,7 +1514,7 @@ text_literals(Domain, Text, Source, Lits) :-
         Line = 1
     ),
     text_items(Codes, pos(File, Line, 1), Items),
-    phrase(gd_conjuncts(Litss), Items),
+    once(phrase(gd_conjuncts(Litss), Items)),
     append(Litss, Lits0),
     exclude(==(true), Lits0, Lits),
     text_decls(Domain, Decls),
@@ -1510,7 +1565,12 @@ pddl_fluent_text(Domain, Fluent, Text) :-
     ->  pddl_fluent_text(Domain, Atom, AtomText),
         format(atom(Text), '(not ~w)', [AtomText])
     ;   Fluent =.. [F|Args],
-        sexpr_text(F, Args, Text)
+        length(Args, Arity),
+        (   Domain:pddl_predicate(Name, Arity, F, _)
+        ->  true
+        ;   Name = F
+        ),
+        sexpr_text(Name, Args, Text)
     ).
 
 sexpr_text(Name, Args, Text) :-
@@ -1535,7 +1595,7 @@ arg_text(Arg, Text) :-
 %   if Error is not a PDDL error.
 
 pddl_error_message(error(pddl(Msg), pos(F, L, C)), Message) :-
-    phrase(pddl_message(Msg), Parts),
+    once(phrase(pddl_message(Msg), Parts)),
     format(string(Head), '~w:~d:~d: ', [F, L, C]),
     parts_string(Parts, Body),
     string_concat(Head, Body, Message).
@@ -1572,8 +1632,6 @@ pddl_message(arity(Pred, Arity, N, DeclPos)) -->
     }.
 pddl_message(unbound_variable(V, in(Action, Part))) -->
     [ 'variable ?~w in the ~w of action ~w is not one of its :parameters'-[V, Part, Action] ].
-pddl_message(unbound_variable(V, Where)) -->
-    [ 'variable ?~w in ~w is not bound'-[V, Where] ].
 pddl_message(duplicate(Kind, Name, pos(_, L, C))) -->
     [ '~w ~w is declared twice (first at ~d:~d)'-[Kind, Name, L, C] ].
 pddl_message(builtin_type(T)) -->
@@ -1592,7 +1650,7 @@ plural(1, '') :-
     !.
 plural(_, s).
 
-decl_where(pos(_, L, C), Where) :-
+decl_where(pos(F, L, C), Where) :-
     !,
-    format(atom(Where), ' (declared at ~d:~d)', [L, C]).
+    format(atom(Where), ' (declared at ~w:~d:~d)', [F, L, C]).
 decl_where(_, '').

@@ -1,0 +1,4 @@
+(define (domain with-axioms)
+  (:requirements :strips)
+  (:predicates (p ?x) (q ?x))
+  (:derived (q ?x) (p ?x)))

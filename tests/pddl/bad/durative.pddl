@@ -1,0 +1,3 @@
+(define (domain temporal)
+  (:requirements :strips :durative-actions)
+  (:predicates (p)))

@@ -1,0 +1,4 @@
+(define (domain numeric)
+  (:requirements :strips)
+  (:predicates (p ?x))
+  (:functions (fuel ?x)))

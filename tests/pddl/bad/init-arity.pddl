@@ -1,0 +1,5 @@
+(define (problem short)
+  (:domain hand-blocks)
+  (:objects a b - block)
+  (:init (ontable a) (on b) (clear b) (handempty))
+  (:goal (on a b)))

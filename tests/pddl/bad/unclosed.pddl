@@ -1,0 +1,7 @@
+(define (domain broken)
+  (:requirements :strips)
+  (:predicates (p ?x) (q ?x))
+  (:action a
+    :parameters (?x)
+    :precondition (p ?x)
+    :effect (and (q ?x) (not (p ?x)))

@@ -1,0 +1,3 @@
+(define (domain made-up)
+  (:requirements :strips :teleportation)
+  (:predicates (p)))

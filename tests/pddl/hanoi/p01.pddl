@@ -1,0 +1,11 @@
+; Two discs from peg1 to peg3.
+(define (problem hanoi-2)
+  (:domain hanoi)
+  (:objects peg1 peg2 peg3 d1 d2)
+  (:init (disc d1) (disc d2)
+         (smaller d1 peg1) (smaller d1 peg2) (smaller d1 peg3)
+         (smaller d2 peg1) (smaller d2 peg2) (smaller d2 peg3)
+         (smaller d1 d2)
+         (clear peg2) (clear peg3) (clear d1)
+         (on d2 peg1) (on d1 d2))
+  (:goal (and (on d2 peg3) (on d1 d2))))

@@ -1,0 +1,375 @@
+/*  Tests for pl/pddl.pl: reading PDDL, compiling it into a cpop domain,
+    the errors for bad input, and the text interface of the agent.
+*/
+
+:- multifile user:file_search_path/2.
+:- dynamic user:file_search_path/2.
+:- prolog_load_context(directory, Dir),
+   directory_file_path(Dir, '..', Top0),
+   absolute_file_name(Top0, Top),
+   asserta(user:file_search_path(cpop_top, Top)),
+   directory_file_path(Top, pl, Pl),
+   asserta(user:file_search_path(cpop, Pl)).
+
+:- use_module(library(plunit)).
+:- use_module(library(lists), [member/2, subtract/3]).
+:- use_module(cpop(pddl)).
+:- use_module(cpop(pop), [plan/5, plan_steps/2, op(_, _, _)]).
+
+test_file(Rel, File) :-
+    absolute_file_name(cpop_top(Rel), File, [access(read)]).
+
+load_test(Dir, Problem, M, State, Goals) :-
+    atomic_list_concat([tests, pddl, Dir, 'domain.pddl'], /, DRel),
+    atomic_list_concat([tests, pddl, Dir, Problem], /, PRel),
+    test_file(DRel, DF),
+    test_file(PRel, PF),
+    pddl_load(DF, PF, M, State, Goals).
+
+%   error_at(:Goal, -Message, +Line, +Col): Goal throws a PDDL error at
+%   Line:Col; Message is its text.
+error_at(Goal, Message, Line, Col) :-
+    catch(Goal, E, true),
+    assertion(nonvar(E)),
+    assertion(E = error(pddl(_), pos(_, _, _))),
+    E = error(pddl(_), pos(_, L, C)),
+    assertion(L-C == Line-Col),
+    pddl_error_message(E, Message).
+
+bad(Name, File) :-
+    atom_concat('tests/pddl/bad/', Name, Rel),
+    test_file(Rel, File).
+
+:- begin_tests(pddl).
+
+test(parse_typed_domain) :-
+    test_file('tests/pddl/logistics/domain.pddl', F),
+    pddl_read_domain(F, domain(Name, Reqs, Types, _, Preds, Actions)),
+    assertion(Name == 'small-logistics'),
+    findall(R, member(req(R, _), Reqs), Rs),
+    assertion(Rs == [strips, typing]),
+    assertion(memberchk(typed(truck, vehicle, _), Types)),
+    assertion(memberchk(typed(vehicle, physobj, _), Types)),
+    assertion(memberchk(pred('in-city', [typed(l, place, _), typed(c, city, _)], _), Preds)),
+    findall(A, member(action(A, _, _, _, _), Actions), As),
+    assertion(As == ['load-truck', 'unload-truck', 'load-airplane',
+                     'unload-airplane', 'drive-truck', 'fly-airplane']).
+
+test(positions_of_tokens) :-
+    test_file('tests/pddl/hanoi/domain.pddl', F),
+    pddl_read_domain(F, domain(_, _, _, _, Preds, [action(move, _, _, _, pos(_, L, C))])),
+    % (:action move ... starts on line 6, the keyword in column 4.
+    assertion(L-C == 6-4),
+    memberchk(pred(smaller, _, pos(_, PL, PC)), Preds),
+    assertion(PL-PC == 5-38).
+
+test(case_and_comments) :-
+    % The IPC blocks files are upper case with ;;; comment banners.
+    test_file('tests/pddl/blocks/domain.pddl', _),
+    absolute_file_name(cpop_top('../shared/benchmarks/blocks/domain.pddl'), DF,
+                       [access(read), file_errors(fail)]),
+    !,
+    atom_concat(Dir, 'domain.pddl', DF),
+    atom_concat(Dir, 'task01.pddl', PF),
+    pddl_load(DF, PF, M, State, Goals),
+    assertion(memberchk(handempty, State)),
+    assertion(memberchk(ontable(d), State)),
+    msort(Goals, Sorted),
+    assertion(Sorted == [on(b, a), on(c, b), on(d, c)]),
+    assertion(M:preconditions('pick-up'(x), [clear(x), ontable(x), handempty, block(x)])),
+    pddl_unload(M).
+test(case_and_comments) :-
+    % Without ../shared beside the repository: the same on our own file.
+    load_test(blocks, 'p01.pddl', M, State, _),
+    assertion(memberchk(handempty, State)),
+    pddl_unload(M).
+
+test(actions_compile_to_the_domain_interface) :-
+    load_test(logistics, 'p02.pddl', M, _, _),
+    M:preconditions('drive-truck'(T, F, To, C), Pre),
+    assertion(Pre =@= [at(T, F), 'in-city'(F, C), 'in-city'(To, C),
+                       truck(T), place(F), place(To), city(C), F \= To]),
+    findall(E, M:achieves('unload-airplane'(p, a, l), E), Adds),
+    assertion(Adds == [at(p, l)]),
+    findall(E, M:deletes('unload-airplane'(p, a, l), E), Dels),
+    assertion(Dels == [in(p, a)]),
+    pddl_unload(M).
+
+test(types_are_static_relations_with_subtypes) :-
+    load_test(logistics, 'p02.pddl', M, State, _),
+    assertion(M:(airport(port1) << true)),
+    assertion(M:(place(port1) << true)),
+    assertion(M:(object(port1) << true)),
+    assertion(M:(vehicle(plane) << true)),
+    assertion(M:(physobj(plane) << true)),
+    assertion(\+ M:(truck(plane) << _)),
+    assertion(\+ M:(airport(home1) << _)),
+    % in-city never changes: a static relation, not in the state.
+    assertion(M:('in-city'(home1, c1) << true)),
+    assertion(\+ member('in-city'(_, _), State)),
+    assertion(memberchk(at(pkg, home1), State)),
+    pddl_unload(M).
+
+test(plans_with_pop) :-
+    load_test(logistics, 'p02.pddl', M, State, Goals),
+    plan(M, State, Goals, Plan, [time_limit(20)]),
+    plan_steps(Plan, Steps),
+    length(Steps, N),
+    % truck to the package, load, to the airport, unload, fly, unload
+    % at the other airport, load on the other truck, drive, unload.
+    assertion(N == 9),
+    assertion(memberchk('fly-airplane'(plane, port1, port2), Steps)),
+    pddl_unload(M).
+
+test(negative_preconditions_become_complement_fluents) :-
+    load_test(grid, 'p03.pddl', M, State, _),
+    M:preconditions(move(R, From, To), Pre),
+    assertion(Pre =@= [at(R, From), 'not-occupied'(To), adjacent(From, To),
+                       robot(R), cell(From), cell(To)]),
+    findall(E, M:achieves(move(r, a, b), E), Adds),
+    assertion(Adds == [at(r, b), occupied(b), 'not-occupied'(a)]),
+    findall(E, M:deletes(move(r, a, b), E), Dels),
+    assertion(Dels == [at(r, a), occupied(a), 'not-occupied'(b)]),
+    % every cell but the two occupied ones is free at first
+    assertion(memberchk('not-occupied'(c20), State)),
+    assertion(\+ memberchk('not-occupied'(c00), State)),
+    assertion(\+ memberchk('not-occupied'(c10), State)),
+    findall(C, member('not-occupied'(C), State), Free),
+    length(Free, NFree),
+    assertion(NFree == 18),
+    pddl_unload(M).
+
+test(equality_unifies_inequality_constrains) :-
+    test_file('domains/blocks.pddl', DF),
+    test_file('domains/blocks-sussman.pddl', PF),
+    pddl_load(DF, PF, M, State, _),
+    M:preconditions(move(B, F, T), Pre),
+    assertion(Pre =@= [on(B, F), clear(B), clear(T), block(B), place(F), place(T),
+                       B \= T, F \= T]),
+    % the constant table is an object of the domain
+    assertion(M:(place(table) << true)),
+    assertion(memberchk(clear(table), State)),
+    pddl_unload(M).
+
+test(equality_in_a_schema) :-
+    tmp_domain("(define (domain eq) (:requirements :strips :equality)
+                  (:constants a)
+                  (:predicates (p ?x) (q ?x ?y) (r ?x))
+                  (:action same :parameters (?x ?y)
+                     :precondition (and (p ?x) (= ?x ?y)) :effect (q ?x ?y))
+                  (:action never :parameters (?x)
+                     :precondition (and (p ?x) (not (= ?x ?x))) :effect (r ?x))
+                  (:action tied :parameters (?x)
+                     :precondition (and (p ?x) (= ?x a)) :effect (r ?x)))",
+               "(define (problem e) (:domain eq) (:objects a b)
+                  (:init (p a) (p b)) (:goal (q b b)))",
+               M, _, Goals),
+    assertion(Goals == [q(b, b)]),
+    M:preconditions(same(X, Y), Pre),
+    assertion(X == Y),
+    assertion(Pre =@= [p(X)]),
+    assertion(\+ M:preconditions(never(_), _)),
+    assertion(M:preconditions(tied(a), [p(a)])),
+    assertion(\+ M:preconditions(tied(b), _)),
+    pddl_unload(M).
+
+test(names_clashing_with_prolog_and_planner) :-
+    tmp_domain("(define (domain clash) (:requirements :strips :typing)
+                  (:types atom)
+                  (:predicates (number ?x - atom) (done))
+                  (:action start :parameters () :precondition () :effect (done)))",
+               "(define (problem c) (:domain clash) (:objects one - atom)
+                  (:init (number one)) (:goal (done)))",
+               M, State, Goals),
+    assertion(State == []),
+    assertion(Goals == [done]),
+    % the built-ins number/1 and atom/1 are not redefined, nor the planner's
+    % own step name start
+    assertion(M:(number_(one) << true)),
+    assertion(M:(atom_(one) << true)),
+    assertion(M:preconditions(start_, [])),
+    pddl_action_text(M, start_, Text),
+    assertion(Text == '(start)'),
+    pddl_fluent_text(M, number_(one), FText),
+    assertion(FText == '(number one)'),
+    pddl_unload(M).
+
+test(static_goals) :-
+    % a true static goal is dropped, a false one stays (no plan).
+    load_test(hanoi, 'p01.pddl', M, _, _),
+    pddl_goals(M, "(on d1 d2) (smaller d1 d2)", stdin, Goals),
+    assertion(Goals == [on(d1, d2), smaller(d1, d2)]),
+    pddl_unload(M).
+
+test(state_from_text) :-
+    load_test(grid, 'p01.pddl', M, State0, _),
+    pddl_state(M, "(AT r1 c10) (occupied c10) ; a comment
+                   (hands-free r1) (ball-at ball c40) (adjacent c00 c10)",
+               stdin, State),
+    assertion(memberchk(at(r1, c10), State)),
+    assertion(\+ memberchk(adjacent(c00, c10), State)),
+    assertion(memberchk('not-occupied'(c00), State)),
+    assertion(\+ memberchk('not-occupied'(c10), State)),
+    length(State0, N0),
+    length(State, N),
+    assertion(N == N0),
+    pddl_unload(M).
+
+test(goals_from_text) :-
+    load_test(grid, 'p01.pddl', M, _, _),
+    pddl_goals(M, "(at r1 c11) (not (occupied c22))", stdin, Goals),
+    assertion(Goals == [at(r1, c11), 'not-occupied'(c22)]),
+    pddl_unload(M).
+
+test(text_errors_name_the_column) :-
+    load_test(grid, 'p01.pddl', M, _, _),
+    error_at(pddl_state(M, "(at r1 c10) (at r9 c10)", stdin:3, _), Msg1, 3, 17),
+    assertion(sub_string(Msg1, _, _, _, "undeclared object r9")),
+    error_at(pddl_state(M, "(at r1 c10", stdin, _), Msg2, 1, 11),
+    assertion(sub_string(Msg2, _, _, _, "unbalanced parentheses")),
+    error_at(pddl_state(M, "(at r1)", stdin, _), Msg3, 1, 1),
+    assertion(sub_string(Msg3, _, _, _, "predicate at takes 2 arguments")),
+    error_at(pddl_state(M, "(fly r1)", stdin, _), _, 1, 1),
+    error_at(pddl_goals(M, "(not (at r1 c10))", stdin, _), Msg4, 1, 6),
+    assertion(sub_string(Msg4, _, _, _, "negated goal")),
+    pddl_unload(M).
+
+test(action_text) :-
+    load_test(blocks, 'p01.pddl', M, _, _),
+    pddl_action_text(M, 'pick-up'(a), T1),
+    assertion(T1 == '(pick-up a)'),
+    pddl_action_text(M, stack(a, b), T2),
+    assertion(T2 == '(stack a b)'),
+    pddl_unload(M).
+
+test(unload_removes_the_domain) :-
+    load_test(blocks, 'p01.pddl', M, _, _),
+    pddl_unload(M),
+    assertion(\+ current_predicate(M:preconditions/2)),
+    assertion(catch(pddl_state(M, "(handempty)", stdin, _),
+                    error(existence_error(pddl_domain, M), _), true)).
+
+test(every_ipc_benchmark_reads, [condition(benchmarks(Dir))]) :-
+    directory_files(Dir, Domains),
+    forall(( member(D, Domains),
+             \+ sub_atom(D, 0, _, _, '.'),
+             directory_file_path(Dir, D, DD),
+             exists_directory(DD)
+           ),
+           ( directory_file_path(DD, 'domain.pddl', DF),
+             directory_file_path(DD, 'task*.pddl', Pattern),
+             expand_file_name(Pattern, Tasks),
+             assertion(Tasks \== []),
+             forall(member(PF, Tasks),
+                    ( pddl_load(DF, PF, M, State, Goals),
+                      assertion(State \== []),
+                      assertion(Goals \== []),
+                      pddl_unload(M)
+                    ))
+           )).
+
+:- end_tests(pddl).
+
+benchmarks(Dir) :-
+    absolute_file_name(cpop_top('../shared/benchmarks'), Dir,
+                       [file_type(directory), file_errors(fail)]).
+
+%   tmp_domain(+DomainText, +ProblemText, -M, -State, -Goals)
+tmp_domain(DText, PText, M, State, Goals) :-
+    setup_call_cleanup(
+        ( tmp_file_stream(text, DF, S1), write(S1, DText), close(S1),
+          tmp_file_stream(text, PF, S2), write(S2, PText), close(S2)
+        ),
+        pddl_load(DF, PF, M, State, Goals),
+        ( delete_file(DF), delete_file(PF) )).
+
+
+:- begin_tests(pddl_errors).
+
+test(unbalanced_unclosed) :-
+    bad('unclosed.pddl', F),
+    error_at(pddl_read_domain(F, _), Msg, 8, 1),
+    assertion(sub_string(Msg, _, _, _, "expected ')' to close the '(' at 4:3")).
+
+test(unbalanced_extra_close) :-
+    bad('extra-close.pddl', F),
+    error_at(pddl_read_domain(F, _), Msg, 4, 73),
+    assertion(sub_string(Msg, _, _, _, "')' with no matching '('")).
+
+test(declared_unsupported_requirement) :-
+    bad('adl.pddl', F),
+    error_at(pddl_read_domain(F, _), Msg, 3, 26),
+    assertion(sub_string(Msg, _, _, _, "unsupported requirement :adl declared")),
+    bad('durative.pddl', F2),
+    error_at(pddl_read_domain(F2, _), Msg2, 2, 26),
+    assertion(sub_string(Msg2, _, _, _, ":durative-actions")).
+
+test(used_unsupported_requirement) :-
+    bad('when.pddl', F),
+    error_at(pddl_read_domain(F, _), Msg, 9, 18),
+    assertion(sub_string(Msg, _, _, _, ":conditional-effects: (when ...) is used here")),
+    bad('derived.pddl', F2),
+    error_at(pddl_read_domain(F2, _), Msg2, 4, 4),
+    assertion(sub_string(Msg2, _, _, _, ":derived-predicates")),
+    bad('functions.pddl', F3),
+    error_at(pddl_read_domain(F3, _), Msg3, 4, 4),
+    assertion(sub_string(Msg3, _, _, _, ":numeric-fluents")),
+    bad('either.pddl', F4),
+    error_at(pddl_read_domain(F4, _), Msg4, 4, 25),
+    assertion(sub_string(Msg4, _, _, _, "(either ...)")).
+
+test(unknown_requirement) :-
+    bad('unknown-requirement.pddl', F),
+    error_at(pddl_read_domain(F, _), Msg, 2, 26),
+    assertion(sub_string(Msg, _, _, _, "unknown requirement :teleportation")).
+
+test(undeclared_names) :-
+    bad('undeclared-predicate.pddl', F1),
+    error_at(pddl_read_domain(F1, _), Msg1, 6, 35),
+    assertion(sub_string(Msg1, _, _, _, "undeclared predicate clr")),
+    bad('undeclared-type.pddl', F2),
+    error_at(pddl_read_domain(F2, _), Msg2, 4, 31),
+    assertion(sub_string(Msg2, _, _, _, "undeclared type blok")),
+    test_file('tests/pddl/blocks/domain.pddl', DF),
+    bad('undeclared-object.pddl', F3),
+    error_at(pddl_load(DF, F3, _, _, _), Msg3, 6, 21),
+    assertion(sub_string(Msg3, _, _, _, "undeclared object c")).
+
+test(wrong_arity) :-
+    bad('arity.pddl', F),
+    error_at(pddl_read_domain(F, _), Msg, 7, 13),
+    assertion(sub_string(Msg, _, _, _, "predicate on takes 2 arguments")),
+    assertion(sub_string(Msg, _, _, _, "found 1")),
+    test_file('tests/pddl/blocks/domain.pddl', DF),
+    bad('init-arity.pddl', F2),
+    error_at(pddl_load(DF, F2, _, _, _), _, 4, 22).
+
+test(parameter_unbound_in_effect) :-
+    bad('unbound.pddl', F),
+    error_at(pddl_read_domain(F, _), Msg, 7, 41),
+    assertion(sub_string(Msg, _, _, _,
+                         "variable ?z in the effect of action move is not one of its :parameters")).
+
+test(problem_for_another_domain) :-
+    test_file('tests/pddl/blocks/domain.pddl', DF),
+    bad('wrong-domain.pddl', F),
+    error_at(pddl_load(DF, F, _, _, _), Msg, 3, 12),
+    assertion(sub_string(Msg, _, _, _, "problem is for domain logistics")).
+
+test(grammar_errors_say_what_was_expected) :-
+    error_at(tmp_domain("(define (domain d) (:predicates (p ?x)) (:action a :parameters ?x))",
+                                  "", _, _, _), Msg1, 1, 64),
+    assertion(sub_string(Msg1, _, _, _, "expected a parameter list (?X - TYPE ...), found ?x")),
+    error_at(tmp_domain("(define (domain d) (:predicates (p ?x - )))", "", _, _, _),
+                       Msg2, 1, 41),
+    assertion(sub_string(Msg2, _, _, _, "expected a type name after \"-\", found )")),
+    error_at(tmp_domain("(define (domain d) (:predicates (p)) (:action a :effect (and p)))",
+                                  "", _, _, _), Msg3, 1, 62),
+    assertion(sub_string(Msg3, _, _, _, "expected an effect (...) or ')', found p")),
+    error_at(tmp_domain("", "", _, _, _), Msg4, 1, 1),
+    assertion(sub_string(Msg4, _, _, _, "expected (define ...), found end of file")).
+
+test(missing_file, [error(existence_error(source_sink, _))]) :-
+    pddl_read_domain('/nonexistent/domain.pddl', _).
+
+:- end_tests(pddl_errors).
