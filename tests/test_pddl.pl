@@ -204,7 +204,7 @@ test(static_goals) :-
 test(state_from_text) :-
     load_test(grid, 'p01.pddl', M, State0, _),
     pddl_state(M, "(AT r1 c10) (occupied c10) ; a comment
-                   (hands-free r1) (ball-at ball c40) (adjacent c00 c10)",
+                   (hands-free r1) (ball-at b1 c40) (adjacent c00 c10)",
                stdin, State),
     assertion(memberchk(at(r1, c10), State)),
     assertion(\+ memberchk(adjacent(c00, c10), State)),

@@ -4,7 +4,7 @@
   (:domain soccer-grid)
   (:objects c00 c10 c20 c30 c40 c01 c11 c21 c31 c41 c02 c12 c22 c32 c42 c03 c13 c23 c33 c43 - cell
             r1 - robot
-            ball - ball)
+            b1 - ball)
   (:init
          (adjacent c00 c10) (adjacent c00 c01) (adjacent c10 c20) (adjacent c10 c00)
          (adjacent c10 c11) (adjacent c20 c30) (adjacent c20 c10) (adjacent c20 c21)
@@ -22,5 +22,5 @@
          (adjacent c13 c03) (adjacent c13 c12) (adjacent c23 c33) (adjacent c23 c13)
          (adjacent c23 c22) (adjacent c33 c43) (adjacent c33 c23) (adjacent c33 c32)
          (adjacent c43 c33) (adjacent c43 c42)
-         (at r1 c00) (occupied c00) (hands-free r1) (ball-at ball c21))
-  (:goal (ball-at ball c43)))
+         (at r1 c00) (occupied c00) (hands-free r1) (ball-at b1 c21))
+  (:goal (ball-at b1 c43)))

@@ -1,0 +1,160 @@
+"""PDDL checks by a tool no one here wrote: unified-planning (PyPI, pinned).
+
+cpop's PDDL plans are checked with unified-planning's PDDL reader and its
+SequentialPlanValidator, and the agent-protocol environment applies the
+agent's actions with unified-planning's grounder, so that neither the
+check nor the world the agent acts in shares code with cpop's own PDDL
+reader.  Used by tests/test_pddl_validate.py, tests/test_agent_protocol.py
+and bench/bench_pddl.py.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import unified_planning.shortcuts as up
+from unified_planning.engines import CompilationKind, SequentialPlanValidator
+from unified_planning.engines.results import ValidationResultStatus
+from unified_planning.io import PDDLReader
+from unified_planning.model import Problem
+from unified_planning.plans import ActionInstance
+
+up.get_environment().credits_stream = None
+
+REPO = Path(__file__).resolve().parents[2]
+CPOP = REPO / "bin" / "cpop"
+
+
+def read_problem(domain: Path, problem: Path) -> Problem:
+    """The task as unified-planning reads it."""
+    return PDDLReader().parse_problem(str(domain), str(problem))
+
+
+def validate(domain: Path, problem: Path, plan_text: str) -> tuple[bool, str]:
+    """Whether plan_text (IPC format, one action a line) solves the task.
+
+    Returns (valid, reason); reason is unified-planning's explanation of an
+    invalid plan (the first inapplicable action, or the unmet goal).
+    """
+    task = read_problem(domain, problem)
+    plan = PDDLReader().parse_plan_string(task, plan_text)
+    result = SequentialPlanValidator().validate(task, plan)
+    valid = result.status == ValidationResultStatus.VALID
+    reason = "" if valid else f"{result.reason}: {result.inapplicable_action}"
+    return valid, reason
+
+
+@dataclass
+class PlanRun:
+    """One `bin/cpop plan` run: exit status, plan lines, stderr, wall time."""
+
+    status: int
+    steps: list[str]
+    stderr: str
+    wall_s: float
+    timed_out: bool = False
+
+
+def cpop_plan(domain: Path, problem: Path, *args: str, timeout_s: float = 60) -> PlanRun:
+    """Run `bin/cpop plan DOMAIN PROBLEM ARGS...`; a run past timeout_s is killed."""
+    start = time.monotonic()
+    try:
+        proc = subprocess.run(
+            [str(CPOP), "plan", str(domain), str(problem), *args],
+            capture_output=True, text=True, timeout=timeout_s)
+    except subprocess.TimeoutExpired as exc:
+        err = exc.stderr.decode() if isinstance(exc.stderr, bytes) else (exc.stderr or "")
+        return PlanRun(-1, [], err, time.monotonic() - start, timed_out=True)
+    steps = [line for line in proc.stdout.splitlines() if line.strip()]
+    return PlanRun(proc.returncode, steps, proc.stderr, time.monotonic() - start)
+
+
+def atom_text(fluent_exp) -> str:
+    """A ground unified-planning fluent expression as a PDDL atom, `(on a b)`."""
+    args = " ".join(str(a) for a in fluent_exp.args)
+    name = fluent_exp.fluent().name
+    return f"({name} {args})" if args else f"({name})"
+
+
+@dataclass
+class GroundAction:
+    """A ground action: its PDDL text and its STRIPS sets of atom texts."""
+
+    text: str
+    pre_pos: frozenset[str]
+    pre_neg: frozenset[str]
+    adds: frozenset[str]
+    dels: frozenset[str]
+
+
+@dataclass
+class GroundTask:
+    """A task ground by unified-planning: the world the test environment runs.
+
+    The state is the set of true ground atoms (PDDL text).  PDDL applies an
+    action's deletes before its adds, so an atom both added and deleted
+    stays true.
+    """
+
+    actions: dict[str, GroundAction]
+    init: frozenset[str]
+    goals_pos: frozenset[str]
+    goals_neg: frozenset[str] = field(default_factory=frozenset)
+
+    @classmethod
+    def load(cls, domain: Path, problem: Path) -> "GroundTask":
+        task = read_problem(domain, problem)
+        with up.Compiler(problem_kind=task.kind,
+                         compilation_kind=CompilationKind.GROUNDING) as grounder:
+            result = grounder.compile(task, CompilationKind.GROUNDING)
+        actions = {}
+        for ground in result.problem.actions:
+            original = result.map_back_action_instance(ActionInstance(ground))
+            params = " ".join(str(p) for p in original.actual_parameters)
+            text = f"({original.action.name} {params})" if params else f"({original.action.name})"
+            pos, neg = _literals(ground.preconditions)
+            if pos is None:
+                continue
+            adds = frozenset(atom_text(e.fluent) for e in ground.effects if e.value.is_true())
+            dels = frozenset(atom_text(e.fluent) for e in ground.effects if e.value.is_false())
+            actions[text] = GroundAction(text, pos, neg, adds, dels)
+        init = frozenset(atom_text(f) for f, v in task.initial_values.items()
+                         if v.is_true())
+        goals_pos, goals_neg = _literals(task.goals)
+        return cls(actions, init, goals_pos, goals_neg)
+
+    def applicable(self, state: frozenset[str], action: str) -> bool:
+        a = self.actions.get(action)
+        return a is not None and a.pre_pos <= state and not (a.pre_neg & state)
+
+    def apply(self, state: frozenset[str], action: str) -> frozenset[str]:
+        a = self.actions[action]
+        return (state - a.dels) | a.adds
+
+    def satisfied(self, state: frozenset[str]) -> bool:
+        return self.goals_pos <= state and not (self.goals_neg & state)
+
+
+def _literals(conditions) -> tuple[frozenset[str] | None, frozenset[str]]:
+    """Split ground conditions into positive and negated atoms.
+
+    (None, ...) when a condition simplified to false: the action never applies.
+    """
+    pos: set[str] = set()
+    neg: set[str] = set()
+    pending = list(conditions)
+    while pending:
+        c = pending.pop()
+        if c.is_and():
+            pending.extend(c.args)
+        elif c.is_bool_constant():
+            if not c.bool_constant_value():
+                return None, frozenset()
+        elif c.is_not():
+            neg.add(atom_text(c.arg(0)))
+        else:
+            pos.add(atom_text(c))
+    return frozenset(pos), frozenset(neg)

@@ -1,0 +1,182 @@
+"""`bin/cpop plan` on PDDL, every plan checked by unified-planning's validator.
+
+The plans cpop finds for the PDDL files written for the tests
+(tests/pddl/, domains/) and for the IPC problems in ../shared/benchmarks/
+are validated by unified-planning's SequentialPlanValidator, which reads
+the same PDDL files with its own reader.  The command's contract is
+checked too: the IPC plan format, the `; cost N, time T s` line on stderr,
+exit 1 (saying why) when there is no plan, exit 2 with file:line:col for
+bad input and never a Prolog stack trace.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "pddl"))
+import uptools  # noqa: E402  (a helper beside the PDDL files)
+
+TESTS = Path(__file__).resolve().parent
+PDDL = TESTS / "pddl"
+REPO = TESTS.parent
+BENCHMARKS = REPO.parent / "shared" / "benchmarks"
+
+# Our own tasks: (domain, problem) pairs, all solvable by cpop quickly.
+OWN_TASKS = sorted(
+    [(PDDL / d / "domain.pddl", p)
+     for d in ("blocks", "gripper", "logistics", "hanoi", "grid")
+     for p in sorted((PDDL / d).glob("p*.pddl"))]
+    + [(REPO / "domains" / "blocks.pddl", p)
+       for p in sorted((REPO / "domains").glob("blocks-*.pddl"))])
+
+# IPC problems: the first few of each domain, a short limit each.  Which
+# ones cpop solves is for bench/README.md; here every plan must be valid.
+IPC_PER_DOMAIN = 4
+IPC_TIME_LIMIT_S = 2
+
+COST_LINE = re.compile(r"^; cost (\d+), time (\d+(?:\.\d+)?) s$", re.MULTILINE)
+STACK_TRACE = re.compile(r"^\s*\[\d+\]|Traceback|goal \(directive\) failed|Unknown procedure",
+                         re.MULTILINE)
+
+
+def task_id(task: tuple[Path, Path]) -> str:
+    return f"{task[1].parent.name}/{task[1].stem}"
+
+
+@pytest.mark.parametrize("task", OWN_TASKS, ids=task_id)
+def test_plan_is_valid(task: tuple[Path, Path]) -> None:
+    domain, problem = task
+    run = uptools.cpop_plan(domain, problem, "--time-limit", "20")
+    assert run.status == 0, run.stderr
+    assert run.steps, "a plan with no steps for a goal that does not hold"
+    for step in run.steps:
+        assert re.fullmatch(r"\([a-z][a-z0-9_-]*( [a-z][a-z0-9_-]*)*\)", step), step
+    cost = COST_LINE.search(run.stderr)
+    assert cost, run.stderr
+    assert int(cost.group(1)) == len(run.steps)
+    valid, reason = uptools.validate(domain, problem, "\n".join(run.steps))
+    assert valid, f"{reason}\n" + "\n".join(run.steps)
+
+
+def ipc_tasks() -> list[tuple[Path, Path]]:
+    if not BENCHMARKS.is_dir():
+        return []
+    return [(d / "domain.pddl", p)
+            for d in sorted(BENCHMARKS.iterdir()) if (d / "domain.pddl").is_file()
+            for p in sorted(d.glob("task*.pddl"))[:IPC_PER_DOMAIN]]
+
+
+@pytest.mark.skipif(not BENCHMARKS.is_dir(), reason="../shared/benchmarks is not beside the repository")
+def test_ipc_plans_are_valid() -> None:
+    solved, unsolved = [], []
+    for domain, problem in ipc_tasks():
+        run = uptools.cpop_plan(domain, problem, "--time-limit", str(IPC_TIME_LIMIT_S),
+                                timeout_s=IPC_TIME_LIMIT_S + 30)
+        name = f"{domain.parent.name}/{problem.stem}"
+        assert run.status in (0, 1), f"{name}: exit {run.status}\n{run.stderr}"
+        assert not STACK_TRACE.search(run.stderr), run.stderr
+        if run.status == 1:
+            assert "time limit" in run.stderr or "depth" in run.stderr, run.stderr
+            unsolved.append(name)
+            continue
+        valid, reason = uptools.validate(domain, problem, "\n".join(run.steps))
+        assert valid, f"{name}: {reason}"
+        solved.append(name)
+    print(f"IPC within {IPC_TIME_LIMIT_S} s: solved and valid {solved}; not solved {unsolved}")
+    assert solved, "no IPC problem solved at all"
+
+
+def test_output_and_dot_files(tmp_path: Path) -> None:
+    domain, problem = REPO / "domains" / "blocks.pddl", REPO / "domains" / "blocks-sussman.pddl"
+    out, dot = tmp_path / "plan.txt", tmp_path / "plan.dot"
+    run = uptools.cpop_plan(domain, problem, "--output", str(out), "--dot", str(dot))
+    assert run.status == 0, run.stderr
+    assert run.steps == [], "with --output the plan goes to the file"
+    steps = out.read_text().split("\n")
+    assert steps[-1] == ""
+    assert steps[:-1] == ["(move c a table)", "(move b table c)", "(move a table b)"]
+    assert uptools.validate(domain, problem, out.read_text())[0]
+    text = dot.read_text()
+    assert text.startswith("digraph")
+    assert "move(c,a,table)" in text.replace(" ", "")
+
+
+def test_no_plan_within_depth_bound() -> None:
+    domain, problem = REPO / "domains" / "blocks.pddl", REPO / "domains" / "blocks-sussman.pddl"
+    run = uptools.cpop_plan(domain, problem, "--depth", "2")
+    assert run.status == 1
+    assert run.steps == []
+    assert "no plan within depth 2" in run.stderr
+
+
+def test_no_plan_within_time_limit() -> None:
+    # Two robots can never share a cell: the search runs until the limit.
+    domain, problem = PDDL / "grid" / "domain.pddl", PDDL / "grid" / "impossible.pddl"
+    run = uptools.cpop_plan(domain, problem, "--time-limit", "1", "--depth", "60")
+    assert run.status == 1
+    assert "time limit of 1 s" in run.stderr
+
+
+BAD_DOMAINS = [
+    ("unclosed.pddl", 8, 1, "expected ')' to close"),
+    ("extra-close.pddl", 4, 73, "no matching '('"),
+    ("adl.pddl", 3, 26, "unsupported requirement :adl"),
+    ("when.pddl", 9, 18, ":conditional-effects"),
+    ("durative.pddl", 2, 26, ":durative-actions"),
+    ("derived.pddl", 4, 4, ":derived-predicates"),
+    ("functions.pddl", 4, 4, ":numeric-fluents"),
+    ("either.pddl", 4, 25, "(either ...)"),
+    ("undeclared-predicate.pddl", 6, 35, "undeclared predicate clr"),
+    ("arity.pddl", 7, 13, "predicate on takes 2 arguments"),
+    ("unbound.pddl", 7, 41, "?z in the effect of action move"),
+    ("undeclared-type.pddl", 4, 31, "undeclared type blok"),
+    ("unknown-requirement.pddl", 2, 26, "unknown requirement :teleportation"),
+]
+
+
+@pytest.mark.parametrize("name,line,col,message", BAD_DOMAINS, ids=[b[0] for b in BAD_DOMAINS])
+def test_bad_domain_exit_2(name: str, line: int, col: int, message: str) -> None:
+    bad = PDDL / "bad" / name
+    run = uptools.cpop_plan(bad, PDDL / "blocks" / "p01.pddl")
+    assert run.status == 2
+    assert f"{bad}:{line}:{col}: " in run.stderr
+    assert message in run.stderr
+    assert not STACK_TRACE.search(run.stderr), run.stderr
+    assert run.steps == []
+
+
+@pytest.mark.parametrize("name,line,col,message", [
+    ("undeclared-object.pddl", 6, 21, "undeclared object c"),
+    ("wrong-domain.pddl", 3, 12, "problem is for domain logistics"),
+    ("init-arity.pddl", 4, 22, "predicate on takes 2 arguments"),
+])
+def test_bad_problem_exit_2(name: str, line: int, col: int, message: str) -> None:
+    bad = PDDL / "bad" / name
+    run = uptools.cpop_plan(PDDL / "blocks" / "domain.pddl", bad)
+    assert run.status == 2
+    assert f"{bad}:{line}:{col}: " in run.stderr
+    assert message in run.stderr
+    assert not STACK_TRACE.search(run.stderr), run.stderr
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--depth", "many"], "--depth"),
+    (["--time-limit", "-3"], "--time-limit"),
+    (["--frobnicate"], "--frobnicate"),
+])
+def test_bad_options_exit_2(args: list[str], message: str) -> None:
+    run = uptools.cpop_plan(PDDL / "blocks" / "domain.pddl", PDDL / "blocks" / "p01.pddl", *args)
+    assert run.status == 2
+    assert message in run.stderr
+    assert not STACK_TRACE.search(run.stderr), run.stderr
+
+
+def test_missing_file_exit_2() -> None:
+    run = uptools.cpop_plan(PDDL / "blocks" / "domain.pddl", PDDL / "blocks" / "p99.pddl")
+    assert run.status == 2
+    assert "p99.pddl" in run.stderr
+    assert not STACK_TRACE.search(run.stderr), run.stderr
