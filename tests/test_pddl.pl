@@ -12,9 +12,11 @@
    asserta(user:file_search_path(cpop, Pl)).
 
 :- use_module(library(plunit)).
-:- use_module(library(lists), [member/2, subtract/3]).
+:- use_module(library(lists), [member/2, subtract/3, append/3]).
+:- use_module(library(apply), [maplist/3, foldl/4]).
 :- use_module(cpop(pddl)).
-:- use_module(cpop(pop), [plan/5, plan_steps/2, op(_, _, _)]).
+:- use_module(cpop(pop), [plan/4, plan/5, plan_steps/2, op(_, _, _)]).
+:- use_module(cpop('domains/blocks'), []).
 
 test_file(Rel, File) :-
     absolute_file_name(cpop_top(Rel), File, [access(read)]).
@@ -373,3 +375,111 @@ test(missing_file, [error(existence_error(source_sink, _))]) :-
     pddl_read_domain('/nonexistent/domain.pddl', _).
 
 :- end_tests(pddl_errors).
+
+
+/*  domains/blocks.pddl against pl/domains/blocks.pl: the same problems,
+    the same plans.  Where a problem has several shortest plans that differ
+    only in where a block is put aside (on the table or on a free block),
+    the two encodings may break the tie differently: there the plans have
+    the same length and each one executes in the other's model.
+*/
+
+:- begin_tests(pddl_blocks).
+
+test(same_plans_as_the_prolog_domain, [forall(unique_blocks_problem(State, Goals))]) :-
+    setup_call_cleanup(
+        blocks_plans(State, Goals, M, _, PddlSteps, PrologSteps),
+        assertion(PddlSteps == PrologSteps),
+        pddl_unload(M)).
+
+test(equivalent_plans_on_ties, [forall(tied_blocks_problem(State, Goals))]) :-
+    setup_call_cleanup(
+        blocks_plans(State, Goals, M, PState, PddlSteps, PrologSteps),
+        ( length(PddlSteps, N1),
+          length(PrologSteps, N2),
+          assertion(N1 == N2),
+          assertion(executes(blocks, State, PddlSteps, Goals)),
+          assertion(executes(M, PState, PrologSteps, Goals))
+        ),
+        pddl_unload(M)).
+
+:- end_tests(pddl_blocks).
+
+% Problems with one shortest plan: Sussman, the R&N goal from a clear d,
+% reversing a tower of three, splitting and rebuilding two towers.
+unique_blocks_problem([on(c,a), on(a,table), on(b,table), clear(c), clear(b)],
+                      [on(a,b), on(b,c)]).
+unique_blocks_problem([on(a,table), on(b,table), on(f,table), on(g,table), on(c,f),
+                       on(d,g), clear(a), clear(b), clear(c), clear(d)],
+                      [on(c,d), on(d,b)]).
+unique_blocks_problem([on(a,b), on(b,c), on(c,table), clear(a)],
+                      [on(c,b), on(b,a)]).
+unique_blocks_problem([on(a,b), on(b,table), on(c,d), on(d,table), clear(a), clear(c)],
+                      [on(a,c), on(c,table), on(b,d)]).
+
+% Problems where a block may be put aside on the table or on a free block.
+tied_blocks_problem([on(a,table), on(b,table), on(f,table), on(g,table), on(c,f),
+                     on(d,g), on(e,d), clear(a), clear(b), clear(c), clear(e)],
+                    [on(c,d), on(d,b)]).
+tied_blocks_problem([on(a,b), on(b,table), on(c,d), on(d,table), clear(a), clear(c)],
+                    [on(b,a), on(d,c)]).
+
+%   blocks_plans(+State, +Goals, -M, -PState, -PddlSteps, -PrologSteps)
+%
+%   Plan State -> Goals with domains/blocks.pddl (the problem written out
+%   as a PDDL file, compiled into M with initial state PState) and with
+%   pl/domains/blocks.pl.
+blocks_plans(State, Goals, M, PState, PddlSteps, PrologSteps) :-
+    blocks_problem_text(State, Goals, Text),
+    test_file('domains/blocks.pddl', DF),
+    setup_call_cleanup(
+        ( tmp_file_stream(text, PF, S), write(S, Text), close(S) ),
+        pddl_load(DF, PF, M, PState, PGoals),
+        delete_file(PF)),
+    plan(M, PState, PGoals, Plan1),
+    plan_steps(Plan1, PddlSteps),
+    plan(blocks, State, Goals, Plan2),
+    plan_steps(Plan2, PrologSteps).
+
+blocks_problem_text(State, Goals, Text) :-
+    findall(B, member(on(B, _), State), Bs0),
+    sort(Bs0, Bs),
+    atomic_list_concat(Bs, ' ', Objects),
+    maplist(atom_sexpr, State, Init),
+    atomic_list_concat(Init, ' ', InitText),
+    maplist(atom_sexpr, Goals, Gs),
+    atomic_list_concat(Gs, ' ', GoalText),
+    format(string(Text),
+           "(define (problem p) (:domain blocks) (:objects ~w - block)
+              (:init ~w (clear table)) (:goal (and ~w)))",
+           [Objects, InitText, GoalText]).
+
+atom_sexpr(Atom, Text) :-
+    Atom =.. [F|Args],
+    atomic_list_concat([F|Args], ' ', Inner),
+    format(atom(Text), '(~w)', [Inner]).
+
+%   executes(+Domain, +State, +Steps, +Goals): each step's preconditions
+%   (one preconditions/2 clause of Domain) hold in turn, and Goals at the end.
+executes(Domain, State0, Steps, Goals) :-
+    foldl(execute(Domain), Steps, State0, State),
+    forall(member(G, Goals), memberchk(G, State)).
+
+execute(Domain, Action, State0, State) :-
+    once(( Domain:preconditions(Action, Pre),
+           forall(member(C, Pre), condition_holds(Domain, C, State0))
+         )),
+    findall(D, Domain:deletes(Action, D), Dels),
+    findall(A, Domain:achieves(Action, A), Adds),
+    subtract(State0, Dels, State1),
+    append(State1, Adds, State).
+
+condition_holds(_, X \= Y, _) :-
+    !,
+    X \= Y.
+condition_holds(Domain, C, State) :-
+    (   memberchk(C, State)
+    ->  true
+    ;   current_predicate(Domain:(<<)/2),
+        Domain:(C << true)
+    ).
