@@ -10,12 +10,12 @@
             pddl_error_message/2      % +Error, -Message
           ]).
 :- use_module(library(apply), [maplist/2, maplist/3, maplist/4, foldl/4,
-                               include/3, exclude/3, partition/4]).
-:- use_module(library(lists), [member/2, append/3, append/2, last/2,
-                               nth1/3, list_to_set/2, subtract/3]).
-:- use_module(library(pairs), [pairs_keys/2, pairs_values/2]).
+                               exclude/3, partition/4]).
+:- use_module(library(lists), [member/2, append/3, append/2, list_to_set/2]).
+:- use_module(library(pairs), [pairs_values/2]).
 :- use_module(library(assoc), [list_to_assoc/2, get_assoc/3, put_assoc/4,
-                               empty_assoc/1]).
+                               empty_assoc/1, gen_assoc/3, assoc_to_list/2,
+                               assoc_to_keys/2]).
 :- use_module(library(readutil), [read_file_to_codes/3]).
 :- use_module(library(ordsets), [ord_memberchk/2]).
 :- use_module(library(error), [must_be/2, existence_error/2]).
@@ -482,7 +482,9 @@ typed_item(var, Name, P) -->
     [v(Name, P)].
 
 reverse_typed(Pending, Type, Typed, Tail) :-
-    foldl([N-P, T0, [typed(N, Type, P)|T0]]>>true, Pending, Tail, Typed).
+    foldl(typed_pending(Type), Pending, Tail, Typed).
+
+typed_pending(Type, Name-P, Typed0, [typed(Name, Type, P)|Typed0]).
 
 type_name(Type) -->
     [n(Type, _)],
@@ -1101,7 +1103,7 @@ predicate_functors(Preds, Changed, Negated, TypeA, names(PredA, NegA, TypeFA)) :
     list_to_assoc(PredPairs, PredA),
     foldl(complement_functor(Preds), Negated, t(Taken1, []), t(Taken2, NegPairs)),
     list_to_assoc(NegPairs, NegA),
-    assoc_keys(TypeA, Types),
+    assoc_to_keys(TypeA, Types),
     foldl(type_functor, Types, t(Taken2, []), t(_, TypePairs)),
     list_to_assoc(TypePairs, TypeFA).
 
@@ -1139,9 +1141,6 @@ fresh_functor(F0, Arity, Taken, F) :-
     ;   F = F0
     ).
 
-assoc_keys(A, Keys) :-
-    assoc:assoc_to_keys(A, Keys).
-
 %   compile_action(+Names, +ActionAst, -Compiled)
 %
 %   Compiled is action(Name, Term, Preconditions, Adds, Deletes), or
@@ -1150,7 +1149,7 @@ assoc_keys(A, Keys) :-
 compile_action(Names, action(Name, Params, Pre, Eff, _), Compiled) :-
     length(Params, Arity),
     length(Vars, Arity),
-    maplist([typed(V, _, _), Var, V-Var]>>true, Params, Vars, Bindings),
+    maplist(param_binding, Params, Vars, Bindings),
     list_to_assoc(Bindings, VarA),
     action_functor(Name, Arity, Functor),
     Action =.. [Functor|Vars],
@@ -1169,6 +1168,8 @@ compile_action(Names, action(Name, Params, Pre, Eff, _), Compiled) :-
     ->  debug(cpop(pddl), 'action ~w can never apply (equality)', [Name])
     ;   true
     ).
+
+param_binding(typed(V, _, _), Var, V-Var).
 
 % `start` and `finish` name the planner's own steps.
 action_functor(Name, Arity, Functor) :-
@@ -1290,7 +1291,7 @@ effect_terms([E|Es], Kind, Names, VarA, Terms, Negs) :-
     effect_terms(Es, Kind, Names, VarA, Terms1, Negs1).
 
 assoc_to_objects(ObjA, ObjectTypes) :-
-    assoc:assoc_to_list(ObjA, Pairs),
+    assoc_to_list(ObjA, Pairs),
     findall(O-T, member(O-obj(T, _), Pairs), ObjectTypes).
 
 %   complement_universe(+Actions, +Goal, +Negated, +ObjectTypes, +TypeA, -Universe)
@@ -1311,7 +1312,7 @@ negated_instance(Actions, _, _, ObjectTypes, TypeA, P, Objs) :-
     maplist(term_object(Params, ObjectTypes, TypeA), Terms, Objs).
 negated_instance(_, Goal, _, _, _, P, Objs) :-
     member(lit(-, atom(P, Terms, _)), Goal),
-    maplist([obj(O, _), O]>>true, Terms, Objs).
+    maplist(term_value_in(t), Terms, Objs).
 
 term_object(_, _, _, obj(O, _), O).
 term_object(Params, ObjectTypes, TypeA, var(V, _), O) :-
@@ -1325,7 +1326,7 @@ ground_atom(Names, atom(Pred, Terms, _), Term) :-
 
 is_static_atom(names(PredA, _, _), Term) :-
     functor(Term, F, N),
-    assoc:gen_assoc(_, PredA, pred(F, static, N)),
+    gen_assoc(_, PredA, pred(F, static, N)),
     !.
 
 %   complement_atoms(+Universe, +Names, +TrueAtoms, -Pairs)
@@ -1389,10 +1390,10 @@ static_goal_holds(Names, Statics, Goal) :-
 %   objects, a static predicate false everywhere) is declared with
 %   static/1, as pop.pl asks.
 declare_statics(M, names(PredA, NegA, TypeFA), Statics) :-
-    findall(F/N, ( assoc:gen_assoc(_, PredA, pred(F, static, N))
-                 ; assoc:gen_assoc(P, NegA, F),
-                   assoc:gen_assoc(P, PredA, pred(_, static, N))
-                 ; assoc:gen_assoc(_, TypeFA, F),
+    findall(F/N, ( gen_assoc(_, PredA, pred(F, static, N))
+                 ; gen_assoc(P, NegA, F),
+                   gen_assoc(P, PredA, pred(_, static, N))
+                 ; gen_assoc(_, TypeFA, F),
                    N = 1
                  ), PIs0),
     sort(PIs0, PIs),
@@ -1415,7 +1416,7 @@ assert_module(M, Names, Actions, Statics, ObjectTypes, Universe) :-
     forall(member(S, Statics), assertz(M:(S << true))),
     declare_statics(M, Names, Statics),
     Names = names(PredA, _, _),
-    assoc:assoc_to_list(PredA, PredPairs),
+    assoc_to_list(PredA, PredPairs),
     forall(member(Name-pred(F, Kind, Arity), PredPairs),
            assertz(M:pddl_predicate(Name, Arity, F, Kind))),
     forall(( member(action(Name, A, _, _, _), Actions),
