@@ -71,9 +71,6 @@ printed as `File:Line:Col: Message` by pddl_error_message/2 and
 print_message/2.
 */
 
-:- dynamic domain_counter/1.
-domain_counter(0).
-
 %!  pddl_load(+DomainFile, +ProblemFile, -Domain, -State, -Goals) is det.
 %
 %   Read and compile a PDDL domain and problem.  Domain is the name of a
@@ -1064,10 +1061,10 @@ compile_task(DomainAst, ProblemAst, M, State, Goals) :-
     debug(cpop(pddl), 'compiled ~w: ~D actions, ~D static facts, ~D fluents in init',
           [M, Actions, Statics, State]).
 
+% flag/3 is atomic: threads may load tasks at the same time.
 new_module(DomainName, M) :-
-    retract(domain_counter(N0)),
+    flag(pddl_domains, N0, N0 + 1),
     N is N0 + 1,
-    assertz(domain_counter(N)),
     format(atom(M), 'pddl_~w_~d', [DomainName, N]).
 
 % The predicates some action adds or deletes: the fluents.

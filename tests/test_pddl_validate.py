@@ -110,7 +110,7 @@ def test_no_plan_within_depth_bound() -> None:
     run = uptools.cpop_plan(domain, problem, "--depth", "2")
     assert run.status == 1
     assert run.steps == []
-    assert "no plan within depth 2" in run.stderr
+    assert "no plan: none within the depth bound of 2 steps" in run.stderr
 
 
 def test_no_plan_within_time_limit() -> None:
@@ -178,5 +178,5 @@ def test_bad_options_exit_2(args: list[str], message: str) -> None:
 def test_missing_file_exit_2() -> None:
     run = uptools.cpop_plan(PDDL / "blocks" / "domain.pddl", PDDL / "blocks" / "p99.pddl")
     assert run.status == 2
-    assert "p99.pddl" in run.stderr
+    assert "cannot read" in run.stderr and "p99.pddl" in run.stderr
     assert not STACK_TRACE.search(run.stderr), run.stderr
