@@ -68,7 +68,7 @@ class Result:
 
 
 def run_cpop(domain: Path, problem: Path, limit_s: float, depth: int) -> Result:
-    run = uptools.cpop_plan(domain, problem, "--time-limit", str(limit_s), "--depth", str(depth),
+    run = uptools.cpop_plan(domain, problem, "--time-limit", f"{limit_s:g}", "--depth", str(depth),
                             timeout_s=limit_s + 15)
     if run.timed_out:
         return Result("time-out", run.wall_s)

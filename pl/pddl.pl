@@ -549,18 +549,47 @@ action_effect([]) -->
 %   lit(Sign, Atom) or eq(Sign, Term1, Term2, Pos), Sign + or -.
 
 goal_description(Lits) -->
+    formula(gd, Lits).
+
+%   formula(+Kind, -Xs)//
+%
+%   A parenthesised conjunction of Kind (gd: literals of a goal
+%   description, effect: adds and deletes), flattened into the list Xs.
+
+formula(Kind, Xs) -->
     [l(Items, P)],
     !,
-    { gd_list(Items, P, Lits) }.
-goal_description(_) -->
-    expected('a precondition or goal (...)').
+    { conjunction(Kind, Items, P, Xs) }.
+formula(Kind, _) -->
+    { formula_kind(Kind, What, _) },
+    expected(What).
 
-gd_list([end(_)], _, []) :-
+formula_kind(gd, 'a precondition or goal (...)', 'a condition (...) or \')\'').
+formula_kind(effect, 'an effect (...)', 'an effect (...) or \')\'').
+
+conjunction(_, [end(_)], _, []) :-
     !.
-gd_list([n(and, _)|Items], _, Lits) :-
+conjunction(Kind, [n(and, _)|Items], _, Xs) :-
     !,
-    phrase(gd_conjuncts(Litss), Items),
-    append(Litss, Lits).
+    phrase(conjuncts(Kind, Xss), Items),
+    append(Xss, Xs).
+conjunction(gd, Items, P, Lits) :-
+    gd_list(Items, P, Lits).
+conjunction(effect, Items, P, Effs) :-
+    effect_list(Items, P, Effs).
+
+conjuncts(Kind, [Xs|Xss]) -->
+    [l(Items, P)],
+    !,
+    { conjunction(Kind, Items, P, Xs) },
+    conjuncts(Kind, Xss).
+conjuncts(_, []) -->
+    [end(_)],
+    !.
+conjuncts(Kind, _) -->
+    { formula_kind(Kind, _, What) },
+    expected(What).
+
 gd_list([n(not, _)|Items], P, [Lit]) :-
     !,
     phrase(negated_literal(P, Lit), Items).
@@ -584,17 +613,6 @@ gd_connective(<, ':numeric-fluents').
 gd_connective(>, ':numeric-fluents').
 gd_connective(<=, ':numeric-fluents').
 gd_connective(>=, ':numeric-fluents').
-
-gd_conjuncts([Lits|Litss]) -->
-    [l(Items, P)],
-    !,
-    { gd_list(Items, P, Lits) },
-    gd_conjuncts(Litss).
-gd_conjuncts([]) -->
-    [end(_)],
-    !.
-gd_conjuncts(_) -->
-    expected('a condition (...) or '')''').
 
 negated_literal(_, Lit) -->
     [l(Items, P)],
@@ -649,18 +667,8 @@ term(_, What) -->
 
 %   effect(-Effects)// : a conjunction of add(Atom) and del(Atom).
 effect(Effs) -->
-    [l(Items, P)],
-    !,
-    { effect_list(Items, P, Effs) }.
-effect(_) -->
-    expected('an effect (...)').
+    formula(effect, Effs).
 
-effect_list([end(_)], _, []) :-
-    !.
-effect_list([n(and, _)|Items], _, Effs) :-
-    !,
-    phrase(effect_conjuncts(Effss), Items),
-    append(Effss, Effs).
 effect_list([n(not, _)|Items], _, [del(Atom)]) :-
     !,
     phrase(negated_effect(Atom), Items).
@@ -681,17 +689,6 @@ effect_connective('scale-up', ':numeric-fluents').
 effect_connective('scale-down', ':numeric-fluents').
 effect_connective(or, ':adl').
 effect_connective(=, ':equality').
-
-effect_conjuncts([Effs|Effss]) -->
-    [l(Items, P)],
-    !,
-    { effect_list(Items, P, Effs) },
-    effect_conjuncts(Effss).
-effect_conjuncts([]) -->
-    [end(_)],
-    !.
-effect_conjuncts(_) -->
-    expected('an effect (...) or '')''').
 
 negated_effect(Atom) -->
     [l(Items, P)],
@@ -1512,7 +1509,7 @@ text_literals(Domain, Text, Source, Lits) :-
         Line = 1
     ),
     text_items(Codes, pos(File, Line, 1), Items),
-    once(phrase(gd_conjuncts(Litss), Items)),
+    once(phrase(conjuncts(gd, Litss), Items)),
     append(Litss, Lits0),
     exclude(==(true), Lits0, Lits),
     text_decls(Domain, Decls),

@@ -288,75 +288,18 @@ tmp_domain(DText, PText, M, State, Goals) :-
 
 :- begin_tests(pddl_errors).
 
-test(unbalanced_unclosed) :-
-    bad('unclosed.pddl', F),
-    error_at(pddl_read_domain(F, _), Msg, 8, 1),
-    assertion(sub_string(Msg, _, _, _, "expected ')' to close the '(' at 4:3")).
+% Each bad domain of tests/pddl/bad: where the error is, what it says.
+test(bad_domain, [forall(bad_domain(Name, Line, Col, Text))]) :-
+    bad(Name, F),
+    error_at(pddl_read_domain(F, _), Msg, Line, Col),
+    assertion(sub_string(Msg, _, _, _, Text)).
 
-test(unbalanced_extra_close) :-
-    bad('extra-close.pddl', F),
-    error_at(pddl_read_domain(F, _), Msg, 4, 73),
-    assertion(sub_string(Msg, _, _, _, "')' with no matching '('")).
-
-test(declared_unsupported_requirement) :-
-    bad('adl.pddl', F),
-    error_at(pddl_read_domain(F, _), Msg, 3, 26),
-    assertion(sub_string(Msg, _, _, _, "unsupported requirement :adl declared")),
-    bad('durative.pddl', F2),
-    error_at(pddl_read_domain(F2, _), Msg2, 2, 26),
-    assertion(sub_string(Msg2, _, _, _, ":durative-actions")).
-
-test(used_unsupported_requirement) :-
-    bad('when.pddl', F),
-    error_at(pddl_read_domain(F, _), Msg, 9, 18),
-    assertion(sub_string(Msg, _, _, _, ":conditional-effects: (when ...) is used here")),
-    bad('derived.pddl', F2),
-    error_at(pddl_read_domain(F2, _), Msg2, 4, 4),
-    assertion(sub_string(Msg2, _, _, _, ":derived-predicates")),
-    bad('functions.pddl', F3),
-    error_at(pddl_read_domain(F3, _), Msg3, 4, 4),
-    assertion(sub_string(Msg3, _, _, _, ":numeric-fluents")),
-    bad('either.pddl', F4),
-    error_at(pddl_read_domain(F4, _), Msg4, 4, 25),
-    assertion(sub_string(Msg4, _, _, _, "(either ...)")).
-
-test(unknown_requirement) :-
-    bad('unknown-requirement.pddl', F),
-    error_at(pddl_read_domain(F, _), Msg, 2, 26),
-    assertion(sub_string(Msg, _, _, _, "unknown requirement :teleportation")).
-
-test(undeclared_names) :-
-    bad('undeclared-predicate.pddl', F1),
-    error_at(pddl_read_domain(F1, _), Msg1, 6, 35),
-    assertion(sub_string(Msg1, _, _, _, "undeclared predicate clr")),
-    bad('undeclared-type.pddl', F2),
-    error_at(pddl_read_domain(F2, _), Msg2, 4, 31),
-    assertion(sub_string(Msg2, _, _, _, "undeclared type blok")),
+% Each bad problem, read with tests/pddl/blocks/domain.pddl.
+test(bad_problem, [forall(bad_problem(Name, Line, Col, Text))]) :-
     test_file('tests/pddl/blocks/domain.pddl', DF),
-    bad('undeclared-object.pddl', F3),
-    error_at(pddl_load(DF, F3, _, _, _), Msg3, 6, 21),
-    assertion(sub_string(Msg3, _, _, _, "undeclared object c")).
-
-test(wrong_arity) :-
-    bad('arity.pddl', F),
-    error_at(pddl_read_domain(F, _), Msg, 7, 13),
-    assertion(sub_string(Msg, _, _, _, "predicate on takes 2 arguments")),
-    assertion(sub_string(Msg, _, _, _, "found 1")),
-    test_file('tests/pddl/blocks/domain.pddl', DF),
-    bad('init-arity.pddl', F2),
-    error_at(pddl_load(DF, F2, _, _, _), _, 4, 22).
-
-test(parameter_unbound_in_effect) :-
-    bad('unbound.pddl', F),
-    error_at(pddl_read_domain(F, _), Msg, 7, 41),
-    assertion(sub_string(Msg, _, _, _,
-                         "variable ?z in the effect of action move is not one of its :parameters")).
-
-test(problem_for_another_domain) :-
-    test_file('tests/pddl/blocks/domain.pddl', DF),
-    bad('wrong-domain.pddl', F),
-    error_at(pddl_load(DF, F, _, _, _), Msg, 3, 12),
-    assertion(sub_string(Msg, _, _, _, "problem is for domain logistics")).
+    bad(Name, F),
+    error_at(pddl_load(DF, F, _, _, _), Msg, Line, Col),
+    assertion(sub_string(Msg, _, _, _, Text)).
 
 test(grammar_errors_say_what_was_expected) :-
     error_at(tmp_domain("(define (domain d) (:predicates (p ?x)) (:action a :parameters ?x))",
@@ -375,6 +318,26 @@ test(missing_file, [error(existence_error(source_sink, _))]) :-
     pddl_read_domain('/nonexistent/domain.pddl', _).
 
 :- end_tests(pddl_errors).
+
+bad_domain('unclosed.pddl', 8, 1, "unbalanced parentheses: expected ')' to close the '(' at 4:3").
+bad_domain('extra-close.pddl', 4, 73, "unbalanced parentheses: ')' with no matching '('").
+bad_domain('adl.pddl', 3, 26, "unsupported requirement :adl declared").
+bad_domain('durative.pddl', 2, 26, "unsupported requirement :durative-actions declared").
+bad_domain('when.pddl', 9, 18, ":conditional-effects: (when ...) is used here").
+bad_domain('derived.pddl', 4, 4, ":derived-predicates: :derived is used here").
+bad_domain('functions.pddl', 4, 4, ":numeric-fluents: :functions is used here").
+bad_domain('either.pddl', 4, 25, "(either ...) types is used here").
+bad_domain('unknown-requirement.pddl', 2, 26, "unknown requirement :teleportation").
+bad_domain('undeclared-predicate.pddl', 6, 35, "undeclared predicate clr").
+bad_domain('undeclared-type.pddl', 4, 31, "undeclared type blok").
+bad_domain('arity.pddl', 7, 13, "wrong arity: predicate on takes 2 arguments").
+bad_domain('unbound.pddl', 7, 41,
+           "variable ?z in the effect of action move is not one of its :parameters").
+
+bad_problem('undeclared-object.pddl', 6, 21, "undeclared object c").
+bad_problem('init-arity.pddl', 4, 22, "predicate on takes 2 arguments").
+bad_problem('wrong-domain.pddl', 3, 12,
+            "problem is for domain logistics, but the domain file defines hand-blocks").
 
 
 /*  domains/blocks.pddl against pl/domains/blocks.pl: the same problems,

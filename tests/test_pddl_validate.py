@@ -121,46 +121,39 @@ def test_no_plan_within_time_limit() -> None:
     assert "time limit of 1 s" in run.stderr
 
 
-BAD_DOMAINS = [
-    ("unclosed.pddl", 8, 1, "expected ')' to close"),
-    ("extra-close.pddl", 4, 73, "no matching '('"),
-    ("adl.pddl", 3, 26, "unsupported requirement :adl"),
-    ("when.pddl", 9, 18, ":conditional-effects"),
-    ("durative.pddl", 2, 26, ":durative-actions"),
-    ("derived.pddl", 4, 4, ":derived-predicates"),
-    ("functions.pddl", 4, 4, ":numeric-fluents"),
-    ("either.pddl", 4, 25, "(either ...)"),
-    ("undeclared-predicate.pddl", 6, 35, "undeclared predicate clr"),
-    ("arity.pddl", 7, 13, "predicate on takes 2 arguments"),
-    ("unbound.pddl", 7, 41, "?z in the effect of action move"),
-    ("undeclared-type.pddl", 4, 31, "undeclared type blok"),
-    ("unknown-requirement.pddl", 2, 26, "unknown requirement :teleportation"),
+BLOCKS_DOMAIN, BLOCKS_PROBLEM = PDDL / "blocks" / "domain.pddl", PDDL / "blocks" / "p01.pddl"
+BAD = PDDL / "bad"
+# (domain, problem, line, column, message): the error is in the bad file.
+BAD_INPUTS = [
+    (BAD / "unclosed.pddl", BLOCKS_PROBLEM, 8, 1, "expected ')' to close"),
+    (BAD / "extra-close.pddl", BLOCKS_PROBLEM, 4, 73, "no matching '('"),
+    (BAD / "adl.pddl", BLOCKS_PROBLEM, 3, 26, "unsupported requirement :adl"),
+    (BAD / "when.pddl", BLOCKS_PROBLEM, 9, 18, ":conditional-effects"),
+    (BAD / "durative.pddl", BLOCKS_PROBLEM, 2, 26, ":durative-actions"),
+    (BAD / "derived.pddl", BLOCKS_PROBLEM, 4, 4, ":derived-predicates"),
+    (BAD / "functions.pddl", BLOCKS_PROBLEM, 4, 4, ":numeric-fluents"),
+    (BAD / "either.pddl", BLOCKS_PROBLEM, 4, 25, "(either ...)"),
+    (BAD / "undeclared-predicate.pddl", BLOCKS_PROBLEM, 6, 35, "undeclared predicate clr"),
+    (BAD / "arity.pddl", BLOCKS_PROBLEM, 7, 13, "predicate on takes 2 arguments"),
+    (BAD / "unbound.pddl", BLOCKS_PROBLEM, 7, 41, "?z in the effect of action move"),
+    (BAD / "undeclared-type.pddl", BLOCKS_PROBLEM, 4, 31, "undeclared type blok"),
+    (BAD / "unknown-requirement.pddl", BLOCKS_PROBLEM, 2, 26, "unknown requirement :teleportation"),
+    (BLOCKS_DOMAIN, BAD / "undeclared-object.pddl", 6, 21, "undeclared object c"),
+    (BLOCKS_DOMAIN, BAD / "wrong-domain.pddl", 3, 12, "problem is for domain logistics"),
+    (BLOCKS_DOMAIN, BAD / "init-arity.pddl", 4, 22, "predicate on takes 2 arguments"),
 ]
 
 
-@pytest.mark.parametrize("name,line,col,message", BAD_DOMAINS, ids=[b[0] for b in BAD_DOMAINS])
-def test_bad_domain_exit_2(name: str, line: int, col: int, message: str) -> None:
-    bad = PDDL / "bad" / name
-    run = uptools.cpop_plan(bad, PDDL / "blocks" / "p01.pddl")
+@pytest.mark.parametrize("domain,problem,line,col,message", BAD_INPUTS,
+                         ids=[b[0].name if b[0].parent == BAD else b[1].name for b in BAD_INPUTS])
+def test_bad_input_exit_2(domain: Path, problem: Path, line: int, col: int, message: str) -> None:
+    bad = domain if domain.parent == BAD else problem
+    run = uptools.cpop_plan(domain, problem)
     assert run.status == 2
     assert f"{bad}:{line}:{col}: " in run.stderr
     assert message in run.stderr
     assert not STACK_TRACE.search(run.stderr), run.stderr
     assert run.steps == []
-
-
-@pytest.mark.parametrize("name,line,col,message", [
-    ("undeclared-object.pddl", 6, 21, "undeclared object c"),
-    ("wrong-domain.pddl", 3, 12, "problem is for domain logistics"),
-    ("init-arity.pddl", 4, 22, "predicate on takes 2 arguments"),
-])
-def test_bad_problem_exit_2(name: str, line: int, col: int, message: str) -> None:
-    bad = PDDL / "bad" / name
-    run = uptools.cpop_plan(PDDL / "blocks" / "domain.pddl", bad)
-    assert run.status == 2
-    assert f"{bad}:{line}:{col}: " in run.stderr
-    assert message in run.stderr
-    assert not STACK_TRACE.search(run.stderr), run.stderr
 
 
 @pytest.mark.parametrize("args,message", [
@@ -169,14 +162,14 @@ def test_bad_problem_exit_2(name: str, line: int, col: int, message: str) -> Non
     (["--frobnicate"], "--frobnicate"),
 ])
 def test_bad_options_exit_2(args: list[str], message: str) -> None:
-    run = uptools.cpop_plan(PDDL / "blocks" / "domain.pddl", PDDL / "blocks" / "p01.pddl", *args)
+    run = uptools.cpop_plan(BLOCKS_DOMAIN, BLOCKS_PROBLEM, *args)
     assert run.status == 2
     assert message in run.stderr
     assert not STACK_TRACE.search(run.stderr), run.stderr
 
 
 def test_missing_file_exit_2() -> None:
-    run = uptools.cpop_plan(PDDL / "blocks" / "domain.pddl", PDDL / "blocks" / "p99.pddl")
+    run = uptools.cpop_plan(BLOCKS_DOMAIN, PDDL / "blocks" / "p99.pddl")
     assert run.status == 2
     assert "cannot read" in run.stderr and "p99.pddl" in run.stderr
     assert not STACK_TRACE.search(run.stderr), run.stderr
