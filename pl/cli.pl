@@ -6,6 +6,7 @@
           [ main/0,
             cli_task/2,                 % +Options, -Task
             parse_perception/3,         % +Task, +Line, -Percepts
+            parse_goals/3,              % +Task, +Text, -Goals
             format_action/3             % +Task, +Action, -Text
           ]).
 
@@ -21,6 +22,7 @@
                 remove_flaw/4, empty_plan/1
               ]).
 :- use_module(cpop(plan_display), [plan_dot/2]).
+:- use_module(cpop(pddl), [pddl_load/5, pddl_state/4, pddl_goals/4, pddl_action_text/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
 :- use_module(library(readutil), [read_line_to_string/2]).
 :- use_module(library(lists), [member/2, append/3]).
@@ -46,14 +48,24 @@ once.  `goal [on(a,b)]` adds goals (reply `noop`).  A line that cannot be
 read gets `noop` and a message on stderr; end of input ends the agent
 with status 0.
 
-The command is built from three predicates that a second domain source
-(PDDL files) extends with clauses of its own:
+    bin/cpop plan DOMAIN.pddl PROBLEM.pddl [--depth N] [--time-limit S]
+                  [--output FILE] [--dot FILE]
+    bin/cpop agent DOMAIN.pddl PROBLEM.pddl [--depth N]
+
+are the same on PDDL files (pl/pddl.pl): the plan is printed in the IPC
+format, `(action arg ...)`, and the agent's lines are PDDL atoms
+(docs/agent-protocol.md).  `plan` writes `; cost N, time T s` on stderr
+and, with --output, the plan to FILE instead of stdout.
+
+The command is built from four predicates that each domain source
+(Prolog modules, PDDL files) answers with clauses of its own:
 
   - cli_task(+Options, -Task): the parsed command line to
     `task(Kind, Domain, State, Goals)`;
-  - parse_perception(+Task, +Line, -Percepts) and
-    format_action(+Task, +Action, -Text): the agent's line format for
-    the task's Kind.
+  - parse_perception(+Task, +Line, -Percepts),
+    parse_goals(+Task, +Text, -Goals) and format_action(+Task, +Action,
+    -Text): the agent's line format for the task's Kind (format_action/3
+    also writes the steps of `plan`).
 
 Options are `Name(Value)` terms, Value a string, one per `--name value`
 (`--time-limit` gives `time_limit(...)`), plus `files(Paths)` for the
@@ -63,6 +75,7 @@ arguments that are not options.
 :- multifile
     cli_task/2,
     parse_perception/3,
+    parse_goals/3,
     format_action/3.
 
 :- initialization(main, main).
@@ -99,7 +112,11 @@ message_to_codes(E, Codes) :-
 usage(Out) :-
     format(Out, "usage: bin/cpop plan --domain D --state '[...]' --goal '[...]' \c
                  [--depth N] [--time-limit S] [--max-nodes N] [--dot FILE]~n\c
+                 \x20      bin/cpop plan DOMAIN.pddl PROBLEM.pddl \c
+                 [--depth N] [--time-limit S] [--output FILE] [--dot FILE]~n\c
                  \x20      bin/cpop agent --domain D --goal '[...]' \c
+                 [--depth N] [--time-limit S] [--max-nodes N]~n\c
+                 \x20      bin/cpop agent DOMAIN.pddl PROBLEM.pddl \c
                  [--depth N] [--time-limit S] [--max-nodes N]~n", []).
 
 command([Cmd|Args], Status) :-
@@ -203,6 +220,22 @@ cli_task(Options, task(prolog, Domain, State, Goals)) :-
     list_option(Options, goal, Goals),
     maplist(check_goal(Domain), Goals).
 
+%   Task = task(pddl, Domain, State, Goals) for two PDDL files, the
+%   domain and the problem: Domain the module pl/pddl.pl compiles them
+%   into, State the problem's :init, Goals its :goal.
+
+cli_task(Options, task(pddl, Domain, State, Goals)) :-
+    \+ memberchk(domain(_), Options),
+    memberchk(files([DomainFile, ProblemFile]), Options),
+    forall(member(F, [DomainFile, ProblemFile]),
+           (   access_file(F, read),
+               exists_file(F)
+           ->  true
+           ;   format(string(M), "cannot read ~w", [F]),
+               throw(cli_usage(M))
+           )),
+    pddl_load(DomainFile, ProblemFile, Domain, State, Goals).
+
 check_goal(Domain, Goal) :-
     condition_kind(Domain, Goal, _).
 
@@ -243,6 +276,35 @@ parse_perception(task(prolog, _, _, _), Line, Percepts) :-
     is_list(Percepts),
     ground(Percepts),
     maplist(callable, Percepts).
+parse_perception(task(pddl, Domain, _, _), Line, Percepts) :-
+    input_line_number(N),
+    (   Line == ""
+    ->  format(string(M), "stdin:~d: an empty line is no state", [N]),
+        throw(cli_usage(M))
+    ;   pddl_state(Domain, Line, stdin:N, Percepts)
+    ).
+
+%!  parse_goals(+Task, +Text, -Goals) is det.
+%
+%   Goals is the list of goals written after `goal ` on an agent's line.
+%
+%   @error cli_usage(Message) or a PDDL error when Text is not goals of
+%   the task's domain.
+
+parse_goals(task(prolog, Domain, _, _), Text, Goals) :-
+    text_list(Text, Goals, goal),
+    maplist(check_goal(Domain), Goals).
+parse_goals(task(pddl, Domain, _, _), Text, Goals) :-
+    input_line_number(N),
+    pddl_goals(Domain, Text, stdin:N, Goals).
+
+% The number of the line just read from stdin, for PDDL error positions.
+% Every line the agent reads reaches exactly one of parse_perception/3
+% and parse_goals/3, which count them.  (line_count/2 of user_input also
+% counts what is written to the terminal or pipe.)
+input_line_number(N) :-
+    flag(cpop_agent_line, N0, N0 + 1),
+    N is N0 + 1.
 
 %!  format_action(+Task, +Action, -Text) is det.
 %
@@ -250,21 +312,29 @@ parse_perception(task(prolog, _, _, _), Line, Percepts) :-
 
 format_action(task(prolog, _, _, _), Action, Text) :-
     format(string(Text), "~q", [Action]).
+format_action(task(pddl, Domain, _, _), Action, Text) :-
+    (   Action == noop
+    ->  Text = "noop"
+    ;   pddl_action_text(Domain, Action, Text)
+    ).
 
                  /*******************************
                  *           COMMANDS           *
                  *******************************/
 
 plan_command(Options, Status) :-
-    task(Options, task(_, Domain, State, Goals)),
+    Task = task(_, Domain, State, Goals),
+    task(Options, Task),
     number_option(Options, depth, 30, Depth0),
     Depth is integer(Depth0),
     search_limits(Options, Limits),
     initial_plan(Goals, Plan0),
     pop_search(Domain, State, Plan0, Result, [depth(Depth)|Limits]),
-    (   Result = plan(Plan, _)
+    (   Result = plan(Plan, stats(_, _, Seconds))
     ->  plan_steps(Plan, Steps),
-        forall(member(S, Steps), format("~q~n", [S])),
+        write_steps(Options, Task, Steps),
+        length(Steps, Cost),
+        format(user_error, "; cost ~d, time ~2f s~n", [Cost, Seconds]),
         (   memberchk(dot(DotFile), Options)
         ->  plan_dot(Plan, Dot),
             setup_call_cleanup(open(DotFile, write, Out),
@@ -278,6 +348,21 @@ plan_command(Options, Status) :-
         format(user_error, "cpop: no plan: ~w~n", [Message]),
         Status = 1
     ).
+
+% The steps, one a line, on stdout or in the --output file.
+write_steps(Options, Task, Steps) :-
+    (   memberchk(output(File), Options)
+    ->  setup_call_cleanup(open(File, write, Out),
+                           write_steps_to(Out, Task, Steps),
+                           close(Out))
+    ;   write_steps_to(current_output, Task, Steps)
+    ).
+
+write_steps_to(Out, Task, Steps) :-
+    forall(member(S, Steps),
+           ( format_action(Task, S, Text),
+             format(Out, "~s~n", [Text])
+           )).
 
 search_limits(Options, Limits) :-
     number_option(Options, time_limit, none, T),
@@ -329,11 +414,9 @@ agent_loop(Task, Depth, Plan0) :-
 
 agent_line(Task, Depth, Line0, Plan0, Plan, Reply) :-
     split_string(Line0, "", " \t\r", [Line]),
-    Task = task(_, Domain, _, _),
     (   sub_string(Line, 0, _, After, "goal "),
         sub_string(Line, _, After, 0, GoalText)
-    ->  text_list(GoalText, Goals, goal),
-        maplist(check_goal(Domain), Goals),
+    ->  parse_goals(Task, GoalText, Goals),
         add_goals(Goals),
         Plan = Plan0,
         Reply = "noop"

@@ -2,6 +2,9 @@
     the errors for bad input, and the text interface of the agent.
 */
 
+% A module of its own, so that its helpers meet no other suite's.
+:- module(test_pddl, []).
+
 :- multifile user:file_search_path/2.
 :- dynamic user:file_search_path/2.
 :- prolog_load_context(directory, Dir),
