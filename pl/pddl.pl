@@ -1025,7 +1025,7 @@ problem_decls(Domain, Objects, decls(TypeA, PredA, ObjA)) :-
 %     pddl_predicate(Name, Arity, Functor, Kind)   Kind fluent or static
 %     pddl_complement(Fluent, Complement)          ground, negated fluents
 %     pddl_action_name(Functor, Arity, Name)
-%     pddl_object(Name)
+%     pddl_decls(Decls)                            the declarations, to check text
 
 compile_task(DomainAst, ProblemAst, M, State, Goals) :-
     DomainAst = domain(DomainName, _, _, _, Preds, Actions0),
@@ -1054,7 +1054,7 @@ compile_task(DomainAst, ProblemAst, M, State, Goals) :-
     maplist(goal_atom(Names), Goal, GoalAtoms0),
     exclude(static_goal_holds(Names, Statics), GoalAtoms0, GoalAtoms1),
     list_to_set(GoalAtoms1, Goals),
-    assert_module(M, Names, Actions, Statics, ObjectTypes, Universe),
+    assert_module(M, Decls, Names, Actions, Statics, Universe),
     debug(cpop(pddl), 'compiled ~w: ~D actions, ~D static facts, ~D fluents in init',
           [M, Actions, Statics, State]).
 
@@ -1400,7 +1400,7 @@ declare_statics(M, names(PredA, NegA, TypeFA), Statics) :-
                )
            )).
 
-assert_module(M, Names, Actions, Statics, ObjectTypes, Universe) :-
+assert_module(M, Decls, Names, Actions, Statics, Universe) :-
     declare_metadata(M),
     forall(member(action(_, A, Ps, Adds, Dels), Actions),
            ( assertz(M:preconditions(A, Ps)),
@@ -1421,13 +1421,13 @@ assert_module(M, Names, Actions, Statics, ObjectTypes, Universe) :-
              complement_pair(Names, P, Objs, Term, Neg)
            ),
            assertz(M:pddl_complement(Term, Neg))),
-    forall(member(O-_, ObjectTypes), assertz(M:pddl_object(O))),
+    assertz(M:pddl_decls(Decls)),
     assertz(M:pddl_compiled).
 
 % The text interface asks these of every compiled domain.
 declare_metadata(M) :-
     forall(member(PI, [pddl_predicate/4, pddl_complement/2, pddl_action_name/3,
-                       pddl_object/1, static/1]),
+                       pddl_decls/1, static/1]),
            dynamic(M:PI)).
 
 
@@ -1515,16 +1515,8 @@ text_literals(Domain, Text, Source, Lits) :-
     text_decls(Domain, Decls),
     maplist(check_literal(Decls, ground, text), Lits).
 
-text_decls(Domain, decls(TypeA, PredA, ObjA)) :-
-    empty_assoc(TypeA),
-    findall(Name-pred(Types, builtin),
-            ( Domain:pddl_predicate(Name, Arity, _, _),
-              length(Types, Arity),
-              maplist(=(object), Types)
-            ), PredPairs),
-    list_to_assoc(PredPairs, PredA),
-    findall(O-obj(object, builtin), Domain:pddl_object(O), ObjPairs),
-    list_to_assoc(ObjPairs, ObjA).
+text_decls(Domain, Decls) :-
+    Domain:pddl_decls(Decls).
 
 domain_names(Domain, names(PredA, NegA, TypeFA)) :-
     findall(Name-pred(F, Kind, Arity), Domain:pddl_predicate(Name, Arity, F, Kind), Ps),

@@ -235,6 +235,9 @@ test(text_errors_name_the_column) :-
     error_at(pddl_state(M, "(at r1)", stdin, _), Msg3, 1, 1),
     assertion(sub_string(Msg3, _, _, _, "predicate at takes 2 arguments")),
     error_at(pddl_state(M, "(fly r1)", stdin, _), _, 1, 1),
+    error_at(pddl_state(M, "(at c00 c10)", stdin, _), Msg5, 1, 5),
+    assertion(sub_string(Msg5, _, _, _,
+                         "object c00 of type cell cannot be argument 1 of at, which takes robot")),
     error_at(pddl_goals(M, "(not (at r1 c10))", stdin, _), Msg4, 1, 6),
     assertion(sub_string(Msg4, _, _, _, "negated goal")),
     pddl_unload(M).
