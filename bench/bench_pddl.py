@@ -121,16 +121,21 @@ def main() -> int:
                         help="cpop's depth bound, the most steps a plan may have (default 200)")
     parser.add_argument("--domains", default=",".join(DOMAINS),
                         help=f"comma-separated subset of {','.join(DOMAINS)}")
+    parser.add_argument("--planners", default="cpop,gbf,astar",
+                        help="comma-separated subset of cpop,gbf,astar (default all three)")
     args = parser.parse_args()
     if not BENCHMARKS.is_dir():
         print(f"bench_pddl: {BENCHMARKS} not found; nothing to run", file=sys.stderr)
         return 0
 
-    planners = {
-        "cpop": lambda d, p: run_cpop(d, p, args.time_limit, args.depth),
-        "pyperplan gbf hff": lambda d, p: run_pyperplan(d, p, "gbf", "hff", args.time_limit),
-        "pyperplan astar lmcut": lambda d, p: run_pyperplan(d, p, "astar", "lmcut", args.time_limit),
+    all_planners = {
+        "cpop": ("cpop", lambda d, p: run_cpop(d, p, args.time_limit, args.depth)),
+        "gbf": ("pyperplan gbf hff",
+                lambda d, p: run_pyperplan(d, p, "gbf", "hff", args.time_limit)),
+        "astar": ("pyperplan astar lmcut",
+                  lambda d, p: run_pyperplan(d, p, "astar", "lmcut", args.time_limit)),
     }
+    planners = dict(all_planners[key] for key in args.planners.split(","))
     print(f"# PDDL planning: {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, "
           f"{platform.node()}, {platform.processor() or platform.machine()}, "
           f"limit {args.time_limit:g} s, "
