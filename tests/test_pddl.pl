@@ -178,6 +178,28 @@ test(equality_in_a_schema) :-
     assertion(\+ M:preconditions(tied(b), _)),
     pddl_unload(M).
 
+test(negative_goal_and_negated_static) :-
+    tmp_domain("(define (domain neg) (:requirements :strips :negative-preconditions)
+                  (:predicates (p ?x) (q ?x) (r ?x))
+                  (:action use :parameters (?x)
+                     :precondition (and (q ?x) (not (r ?x)))
+                     :effect (and (p ?x) (not (q ?x)))))",
+               "(define (problem n) (:domain neg) (:objects a b)
+                  (:init (q a) (q b) (r b)) (:goal (and (p a) (not (q a)))))",
+               M, State, Goals),
+    % r never changes: its complement is a static relation
+    assertion(M:('not-r'(a) << true)),
+    assertion(\+ M:('not-r'(b) << _)),
+    assertion(M:preconditions(use(X), [q(X), 'not-r'(X)])),
+    assertion(M:achieves(use(a), 'not-q'(a))),
+    assertion(Goals == [p(a), 'not-q'(a)]),
+    % q(a) holds at first, so its complement does not
+    assertion(\+ memberchk('not-q'(_), State)),
+    plan(M, State, Goals, Plan),
+    plan_steps(Plan, Steps),
+    assertion(Steps == [use(a)]),
+    pddl_unload(M).
+
 test(names_clashing_with_prolog_and_planner) :-
     tmp_domain("(define (domain clash) (:requirements :strips :typing)
                   (:types atom)
