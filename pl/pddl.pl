@@ -94,7 +94,7 @@ pddl_load(DomainFile, ProblemFile, Domain, State, Goals) :-
 pddl_unload(Domain) :-
     must_be(atom, Domain),
     (   current_module(Domain),
-        catch(Domain:pddl_compiled, _, fail)
+        current_predicate(Domain:pddl_compiled/0)
     ->  forall(( current_predicate(Domain:Name/Arity),
                  functor(Head, Name, Arity),
                  \+ predicate_property(Domain:Head, imported_from(_))
@@ -1497,7 +1497,7 @@ text_goal(Domain, Names, Lit, Goal) :-
 %   domain's predicates and objects.
 text_literals(Domain, Text, Source, Lits) :-
     must_be(atom, Domain),
-    (   catch(Domain:pddl_compiled, _, fail)
+    (   current_predicate(Domain:pddl_compiled/0)
     ->  true
     ;   existence_error(pddl_domain, Domain)
     ),
