@@ -1150,7 +1150,7 @@ compile_action(Names, action(Name, Params, Pre, Eff, _), Compiled) :-
     (   equalities_hold(Pre, VarA)
     ->  partition_preconditions(Pre, Names, VarA, Fluents, Statics, Inequalities0),
         (   inequalities(Inequalities0, Inequalities)
-        ->  param_type_tests(Params, Vars, Pre, Eff, Names, TypeTests),
+        ->  param_type_tests(Params, Vars, [Fluents, Statics], Names, TypeTests),
             effects(Eff, Names, VarA, Adds, Deletes),
             append([Fluents, Statics, TypeTests, Inequalities], Preconds),
             Compiled = action(Name, Action, Preconds, Adds, Deletes)
@@ -1231,31 +1231,28 @@ inequalities([X \= Y|Is0], Is) :-
         inequalities(Is0, Is1)
     ).
 
-%   param_type_tests(+Params, +Vars, +Pre, +Eff, +Names, -Tests)
+%   param_type_tests(+Params, +Vars, +Bound, +Names, -Tests)
 %
 %   A type relation for each typed parameter.  A parameter of type
-%   object gets one only when nothing else would ever bind it (it occurs
-%   in no atom of the action).
-param_type_tests([], [], _, _, _, []).
-param_type_tests([typed(V, Type, _)|Ps], [Var|Vars], Pre, Eff, Names, Tests) :-
+%   object gets one only when no precondition would bind it (its
+%   variable occurs in no fluent or static precondition of Bound, only
+%   in effects or nowhere), so that every step of a plan is ground.
+param_type_tests([], [], _, _, []).
+param_type_tests([typed(_, Type, _)|Ps], [Var|Vars], Bound, Names, Tests) :-
     Names = names(_, _, TypeFA),
     (   (   Type \== object
-        ;   \+ param_in_atoms(V, Pre, Eff)
+        ;   var(Var),
+            term_variables(Bound, BoundVars),
+            \+ ( member(B, BoundVars),
+                  B == Var
+                )
         )
     ->  get_assoc(Type, TypeFA, F),
         Test =.. [F, Var],
         Tests = [Test|Tests1]
     ;   Tests = Tests1
     ),
-    param_type_tests(Ps, Vars, Pre, Eff, Names, Tests1).
-
-param_in_atoms(V, Pre, Eff) :-
-    (   member(L, Pre)
-    ;   member(L, Eff)
-    ),
-    arg(_, L, atom(_, Terms, _)),
-    memberchk(var(V, _), Terms),
-    !.
+    param_type_tests(Ps, Vars, Bound, Names, Tests1).
 
 % An add of a negated p deletes not-p, a delete of p adds not-p; those
 % come after the action's own effects.

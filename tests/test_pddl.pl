@@ -200,6 +200,23 @@ test(negative_goal_and_negated_static) :-
     assertion(Steps == [use(a)]),
     pddl_unload(M).
 
+test(untyped_parameter_only_in_effects_is_grounded) :-
+    tmp_domain("(define (domain mark) (:requirements :strips)
+                  (:predicates (ready) (marked ?x))
+                  (:action mark :parameters (?x) :precondition (ready)
+                     :effect (marked ?x))
+                  (:action tidy :parameters (?x ?y) :precondition (marked ?x)
+                     :effect (not (marked ?y))))",
+               "(define (problem m) (:domain mark) (:objects a b)
+                  (:init (ready)) (:goal (marked b)))",
+               M, _, _),
+    % ?x of mark is bound by the goal it achieves, but an untyped
+    % parameter only in effects gets an object/1 test all the same; ?y of
+    % tidy too, while ?x of tidy is bound by its precondition.
+    assertion(M:preconditions(mark(X), [ready, object(X)])),
+    assertion(M:preconditions(tidy(X1, Y1), [marked(X1), object(Y1)])),
+    pddl_unload(M).
+
 test(names_clashing_with_prolog_and_planner) :-
     tmp_domain("(define (domain clash) (:requirements :strips :typing)
                   (:types atom)
