@@ -236,3 +236,17 @@ def test_bad_lines_get_noop_and_a_reason(agent_factory) -> None:
 def test_end_of_input_exits_0(agent_factory) -> None:
     agent = agent_factory(BLOCKS, RN)
     assert agent.close() == 0
+
+
+@pytest.mark.parametrize("args,message", [
+    ([str(BLOCKS), str(PDDL / "bad" / "wrong-domain.pddl")],
+     f"{PDDL / 'bad' / 'wrong-domain.pddl'}:3:12: problem is for domain logistics"),
+    ([str(BLOCKS), str(RN), "--depth", "-1"], "--depth must be a non-negative number"),
+])
+def test_bad_start_exits_2(args: list[str], message: str) -> None:
+    # Nothing is read: the agent ends before the first line.
+    proc = subprocess.run([str(uptools.CPOP), "agent", *args], input="(clear a)\n",
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    assert message in proc.stderr
