@@ -264,7 +264,7 @@ load_domain(Name, Domain) :-
 task(Options, Task) :-
     (   cli_task(Options, Task0)
     ->  Task = Task0
-    ;   throw(cli_usage("give --domain"))
+    ;   throw(cli_usage("give --domain NAME, or the files DOMAIN.pddl PROBLEM.pddl"))
     ).
 
 %!  parse_perception(+Task, +Line, -Percepts) is semidet.
