@@ -1,0 +1,168 @@
+"""The built-in teams, `idle` and `chase`, and the ZeroMQ client that lets
+any of them play through the protocol like an outside team would.
+
+A policy is a pure function of the frame (the protocol's frame as a dict),
+the side it plays, and the field; it returns wheel speeds (robot id, left
+m/s, right m/s). The Gymnasium environment and the benchmarks call a policy
+in-process; `python -m soccersim team` wraps it in `TeamClient`, and
+`serve --blue chase` starts that client as a subprocess, so a whole match
+runs with no Prolog.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from typing import Any, Callable
+
+import orjson
+import zmq
+
+from .field import PROTOCOL_VERSION, Field
+
+log = logging.getLogger(__name__)
+
+Wheels = list[tuple[int, float, float]]
+Policy = Callable[[dict[str, Any], str, Field], Wheels]
+
+# How far behind the ball (on the line from the goal it attacks) a chasing
+# robot aims, so that it arrives pushing the ball towards that goal.
+CHASE_BEHIND_M = 0.06
+CHASE_TURN_GAIN = 6.0
+
+
+def idle(frame: dict[str, Any], side: str, field: Field) -> Wheels:
+    """Every robot stands still."""
+    return [(robot_id, 0.0, 0.0) for robot_id in range(field.robots_per_team)]
+
+
+def chase(frame: dict[str, Any], side: str, field: Field) -> Wheels:
+    """Every robot drives at the ball, from behind it as seen from the goal it
+    attacks, front or back first, whichever needs the smaller turn (a cube
+    robot drives as well backwards)."""
+    # Written for speed (it answers every lockstep frame): math's functions
+    # bound to locals, min and max as comparisons, with the same results.
+    atan2, cos, hypot, remainder = math.atan2, math.cos, math.hypot, math.remainder
+    ball = frame["ball"]
+    ball_x, ball_y = ball["x"], ball["y"]
+    goal_x = field.half_length_m if side == "blue" else -field.half_length_m
+    to_goal = atan2(-ball_y, goal_x - ball_x)
+    aim_x = ball_x - CHASE_BEHIND_M * cos(to_goal)
+    aim_y = ball_y - CHASE_BEHIND_M * math.sin(to_goal)
+    vmax = field.max_wheel_speed_mps
+    half_track = field.wheel_track_m / 2.0
+    wheels = []
+    for robot in frame["robots"]:
+        if robot["team"] != side:
+            continue
+        dx, dy = aim_x - robot["x"], aim_y - robot["y"]
+        error = remainder(atan2(dy, dx) - robot["theta"], _TWO_PI)
+        direction = 1.0
+        if abs(error) > _HALF_PI:
+            direction = -1.0
+            error = remainder(error + math.pi, _TWO_PI)
+        facing = cos(error)
+        near = 4.0 * hypot(dx, dy)
+        speed = (direction * vmax * (facing if facing > 0.0 else 0.0)
+                 * (near if near < 1.0 else 1.0))
+        turn = CHASE_TURN_GAIN * error
+        left, right = speed - turn * half_track, speed + turn * half_track
+        scale = 1.0
+        if abs(left) / vmax > scale:
+            scale = abs(left) / vmax
+        if abs(right) / vmax > scale:
+            scale = abs(right) / vmax
+        wheels.append((robot["id"], left / scale, right / scale))
+    return wheels
+
+
+_TWO_PI = 2.0 * math.pi
+_HALF_PI = math.pi / 2.0
+
+
+POLICIES: dict[str, Policy] = {"idle": idle, "chase": chase}
+# Who may play a side in `serve`: a team that connects (waited for at the
+# start), nobody (not waited for), or a built-in team.
+TEAM_CHOICES = ("external", "none", *POLICIES)
+
+
+def command_message(seq: int, wheels: Wheels) -> dict[str, Any]:
+    """The protocol's `command` for a policy's wheel speeds."""
+    return {"type": "command", "seq": seq,
+            "wheels": [{"id": i, "left": left, "right": right} for i, left, right in wheels]}
+
+
+class TeamClient:
+    """A team that plays a policy over ZeroMQ until the match ends."""
+
+    def __init__(self, endpoint: str, side: str, policy: Policy, name: str,
+                 context: zmq.Context | None = None) -> None:
+        self.endpoint = endpoint
+        self.side = side
+        self.policy = policy
+        self.name = name
+        self.context = context or zmq.Context.instance()
+        self.field: Field | None = None
+        self.frames = 0
+        self.errors: list[dict[str, Any]] = []
+
+    def run(self, welcome_timeout_s: float = 10.0, frame_timeout_s: float = 30.0) -> int:
+        """Play; return the number of frames answered. Ends on the `end` frame,
+        on `side_taken`, or when the simulator has said nothing for
+        frame_timeout_s."""
+        socket = self.context.socket(zmq.DEALER)
+        socket.setsockopt(zmq.LINGER, 200)
+        timeout_ms = int(welcome_timeout_s * 1000)
+        socket.setsockopt(zmq.RCVTIMEO, timeout_ms)
+        socket.connect(self.endpoint)
+        # EVENTS read as plain ints: pyzmq's enum wrapping costs more than
+        # reading the flag, on every frame.
+        events, pollin = int(zmq.EVENTS), int(zmq.POLLIN)
+        get = zmq.backend.Socket.get
+        try:
+            socket.send(orjson.dumps({"type": "hello", "side": self.side, "name": self.name,
+                                      "protocol": PROTOCOL_VERSION}))
+            while True:
+                # A receive with a time-out waits for the frame itself: one
+                # wait a frame, no poll before it.
+                try:
+                    raw = socket.recv()
+                except zmq.Again:
+                    log.warning("%s %s: the simulator is silent, leaving", self.side, self.name)
+                    break
+                # Read all that is queued and answer only the newest frame:
+                # in real time a slow team would otherwise fall ever behind.
+                frame = None
+                while True:
+                    message = orjson.loads(raw)
+                    if message.get("type") == "frame":
+                        frame = message
+                    elif not self._note(message):
+                        return self.frames
+                    if not get(socket, events) & pollin:
+                        break
+                    raw = socket.recv()
+                if self.field is not None and timeout_ms != int(frame_timeout_s * 1000):
+                    timeout_ms = int(frame_timeout_s * 1000)
+                    socket.setsockopt(zmq.RCVTIMEO, timeout_ms)
+                if frame is None or self.field is None:
+                    continue
+                if frame["play_mode"] == "end":
+                    break
+                wheels = self.policy(frame, self.side, self.field)
+                socket.send(orjson.dumps(command_message(frame["seq"], wheels)))
+                self.frames += 1
+        finally:
+            socket.close()
+        return self.frames
+
+    def _note(self, message: dict[str, Any]) -> bool:
+        """Take in a message that is not a frame; False means leave."""
+        kind = message.get("type")
+        if kind == "welcome":
+            self.field = Field(**message["field"])
+        elif kind == "error":
+            log.warning("%s %s: simulator says %s", self.side, self.name, message)
+            self.errors.append(message)
+            return message.get("code") != "side_taken"
+        return True
