@@ -7,7 +7,6 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import pytest
@@ -28,9 +27,10 @@ def served_process():
     """Start `serve` as a subprocess; always killed at teardown."""
     processes = []
 
-    def start(*args: str) -> subprocess.Popen:
+    def start(*args: str, env: dict[str, str] | None = None) -> subprocess.Popen:
         process = subprocess.Popen([sys.executable, "-m", "soccersim", "serve", *args],
-                                   env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                   env={**ENV, **(env or {})},
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                    text=True)
         processes.append(process)
         return process
@@ -153,12 +153,15 @@ def test_a_terminated_server_writes_its_result(served_process, tmp_path):
 @pytest.mark.parametrize("transport", ["tcp", "ipc"])
 def test_builtin_teams_over_either_transport(served_process, tmp_path, transport):
     result_path = tmp_path / "result.json"
-    sockets_before = set(Path(tempfile.gettempdir()).glob("soccersim-*"))
+    # a temporary directory of the server's own, so other servers on the
+    # machine cannot make or remove socket directories in the one we watch
+    server_tmp = tmp_path / "tmp"
+    server_tmp.mkdir()
     server = served_process("--port", "0", "--blue", "idle", "--yellow", "chase",
                             "--duration", "1", "--builtin-transport", transport,
-                            "--result", str(result_path))
+                            "--result", str(result_path), env={"TMPDIR": str(server_tmp)})
     assert server.wait(timeout=60) == 0
     result = json.loads(result_path.read_text())
     assert [result["teams"][side]["commands"] for side in ("blue", "yellow")] == [60, 60]
     # the private socket directory is gone with the server
-    assert set(Path(tempfile.gettempdir()).glob("soccersim-*")) == sockets_before
+    assert list(server_tmp.iterdir()) == []
