@@ -52,7 +52,6 @@ the next post restarts it (planner_restarts in the statistics).
 :- dynamic
     planner/4,                  % Side, Name, Thread, Queue
     answers/2,                  % Side, Queue
-    published_plan/3,           % Side, Name, Plan
     last_posted/3,              % Side, Name, Beliefs-Goal
     settled/2,                  % Side, Name: its goal holds, nothing to do
     planner_options/2.          % Side, Options
@@ -219,13 +218,19 @@ deliberation_add_goal(Side, Name, Goal) :-
 
 %!  deliberation_plan(+Side, +Name, -Plan) is det.
 %
-%   The plan Name's planner holds after its latest cycle.
+%   The plan Name's planner holds after its latest cycle (the empty
+%   plan when the planner is not alive or does not answer within two
+%   seconds). The planner is asked for it: it is not copied out of the
+%   thread every cycle, only when someone looks.
 %
 %   @error existence_error(planner, Name) when Name has no planner.
 
 deliberation_plan(Side, Name, Plan) :-
-    (   planner(Side, Name, _, _)
-    ->  (   published_plan(Side, Name, Plan0)
+    (   planner(Side, Name, Id, Queue)
+    ->  thread_self(Me),
+        (   alive(Id),
+            thread_send_message(Queue, plan(Me)),
+            thread_get_message(Me, planner_plan(Name, Plan0), [timeout(2)])
         ->  Plan = Plan0
         ;   empty_plan(Plan)
         )
@@ -318,7 +323,6 @@ deliberation_stop(Side) :-
            )),
     forall(retract(answers(Side, Q)),
            catch(message_queue_destroy(Q), _, true)),
-    retractall(published_plan(Side, _, _)),
     retractall(last_posted(Side, _, _)),
     retractall(settled(Side, _)),
     retractall(planner_options(Side, _)).
@@ -356,6 +360,9 @@ planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0) :-
         S = C1.put(_{cycle_ms_p50:P50, cycle_ms_p99:P99, cycle_ms:C.cycle_ms}),
         thread_send_message(From, planner_stats(Name, S)),
         planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0)
+    ;   Msg = plan(From)
+    ->  thread_send_message(From, planner_plan(Name, Plan0)),
+        planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0)
     ;   Msg = add_goal(Goal)
     ->  add_goals([Goal]),
         assertz(programmer_goal(Goal)),
@@ -366,8 +373,6 @@ planner_loop(Side, Name, Queue, Answers, DB, Plan0, Counts0) :-
         get_time(T1),
         Ms is (T1 - T0)*1000,
         thread_send_message(Answers, answer(Seq, Name, Action, Outcome)),
-        retractall(published_plan(Side, Name, _)),
-        assertz(published_plan(Side, Name, Plan)),
         new_plan(Outcome, Plan0, Plan, Action, New),
         count(Outcome-New, Reset, Action, Ms, Counts0, Counts),
         planner_loop(Side, Name, Queue, Answers, DB, Plan, Counts)

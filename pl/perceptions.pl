@@ -143,7 +143,10 @@ sign(blue, 1.0).
 sign(yellow, -1.0).
 
 ball_term(B, S, ball(X, Y, VX, VY)) :-
-    maplist(dict_num(B, ball), [x, y, vx, vy], [X0, Y0, VX0, VY0]),
+    dict_num(B, ball, x, X0),
+    dict_num(B, ball, y, Y0),
+    dict_num(B, ball, vx, VX0),
+    dict_num(B, ball, vy, VY0),
     X is S*X0, Y is S*Y0, VX is S*VX0, VY is S*VY0.
 
 dict_num(D, What, K, V) :-
@@ -155,8 +158,13 @@ robot_term(Side, S, R, Mates0-Opps0, Mates-Opps) :-
     text_atom(team, Team0, Team),
     field(R, id, Id),
     must_integer(robot_id, Id),
-    maplist(dict_num(R, robot(Team, Id)), [x, y, theta, vx, vy, omega],
-            [X0, Y0, Th0, VX0, VY0, W]),
+    What = robot(Team, Id),
+    dict_num(R, What, x, X0),
+    dict_num(R, What, y, Y0),
+    dict_num(R, What, theta, Th0),
+    dict_num(R, What, vx, VX0),
+    dict_num(R, What, vy, VY0),
+    dict_num(R, What, omega, W),
     X is S*X0, Y is S*Y0, VX is S*VX0, VY is S*VY0,
     (   S > 0
     ->  Th = Th0
