@@ -50,15 +50,25 @@ main :-
              run(grid, Name, [at(c(2, 2))], [at(To)], [depth(Depth), time_limit(Timeout)])
            )).
 
+%   An instance whose open list outgrows the stacks is reported as such
+%   (the row says which limit), and the bench goes on with the next.
 run(Domain, Name, State, Goals, Options) :-
     initial_plan(Goals, Plan0),
-    pop_search(Domain, State, Plan0, Result, Options),
+    garbage_collect,
+    statistics(cputime, T0),
+    catch(pop_search(Domain, State, Plan0, Result, Options),
+          error(resource_error(Limit), _),
+          Result = resource_error(Limit)),
     (   Result = plan(Plan, stats(Nodes, _, Seconds))
     ->  plan_steps(Plan, Steps),
         length(Steps, Length),
         format("~w~t~28|~3f~t~40|~d~t~50|~d~n", [Name, Seconds, Length, Nodes])
-    ;   Result = no_plan(Why, stats(Nodes, _, Seconds)),
-        format("~w~t~28|~3f~t~40|~w~t~50|~d~n", [Name, Seconds, Why, Nodes])
+    ;   Result = no_plan(Why, stats(Nodes, _, Seconds))
+    ->  format("~w~t~28|~3f~t~40|~w~t~50|~d~n", [Name, Seconds, Why, Nodes])
+    ;   Result = resource_error(Limit),
+        statistics(cputime, T1),
+        Seconds is T1 - T0,
+        format("~w~t~28|~3f~t~40|~w~t~50|~w~n", [Name, Seconds, out_of(Limit), '-'])
     ).
 
 %!  blocks_instance(+N, +Seed, -State, -Goals) is det.
