@@ -90,18 +90,12 @@ intention_wheels(grab(_, _, _), World, Robot, W) :-
     shot_target(World, Robot, T),
     max_speed(V),
     approach_ball(World, Robot, T, [speed(V)], W).
-intention_wheels(carry(_, _, To), World, Robot, W) :-
+intention_wheels(carry(_, _, _), World, Robot, W) :-
     !,
-    % dribble towards the shooting cell while far from it, then through
-    % the ball at the goal mouth's clearest point
-    cell_center(To, X, Y),
-    Robot = robot(_, _, RX, RY, _, _, _, _),
-    (   (X - RX)**2 + (Y - RY)**2 > 0.4**2
-    ->  Target = point(X, Y)
-    ;   shot_target(World, Robot, Target)
-    ),
-    max_speed(V),
-    approach_ball(World, Robot, Target, [speed(V)], W).
+    % the dribble goes through the ball at the goal mouth's clearest
+    % point all the way: a detour to the planned shooting cell gives the
+    % opponents time to close in
+    intention_wheels(shoot(_), World, Robot, W).
 intention_wheels(kick(_, _, goal), World, Robot, W) :-
     !,
     intention_wheels(shoot(_), World, Robot, W).
@@ -118,7 +112,7 @@ intention_wheels(block(_, Cell), World, Robot, W) :-
     !,
     World.ball = ball(BX, BY, _, _),
     Robot = robot(_, _, RX, RY, _, _, _, _),
-    (   (BX - RX)**2 + (BY - RY)**2 < 0.25**2,
+    (   (BX - RX)**2 + (BY - RY)**2 < 0.40**2,
         RX < BX
     ->  % the ball comes to the blocker: clear it up field
         intention_wheels(shoot(_), World, Robot, W)
