@@ -79,10 +79,15 @@ intention_wheels(move(_, _, To), World, Robot, W) :-
     !,
     cell_center(To, X, Y),
     World.ball = ball(BX, BY, _, _),
+    Robot = robot(_, _, RX, RY, _, _, _, _),
     (   (X - BX)**2 + (Y - BY)**2 < 0.15**2
     ->  % a move to the ball's side is getting behind it: around the
         % ball, never through it
         intention_wheels(grab(_, _, _), World, Robot, W)
+    ;   ball_at_hand(BX, BY, RX, RY)
+    ->  % the ball came to a player on its way: take the chance to clear
+        % or shoot it rather than let it roll past
+        intention_wheels(shoot(_), World, Robot, W)
     ;   drive_to(World, Robot, point(X, Y), [slow_radius(0.05)], W)
     ).
 intention_wheels(grab(_, _, _), World, Robot, W) :-
@@ -112,8 +117,7 @@ intention_wheels(block(_, Cell), World, Robot, W) :-
     !,
     World.ball = ball(BX, BY, _, _),
     Robot = robot(_, _, RX, RY, _, _, _, _),
-    (   (BX - RX)**2 + (BY - RY)**2 < 0.40**2,
-        RX < BX
+    (   ball_at_hand(BX, BY, RX, RY)
     ->  % the ball comes to the blocker: clear it up field
         intention_wheels(shoot(_), World, Robot, W)
     ;   cell_center(Cell, X, Y),
@@ -142,6 +146,12 @@ intention_wheels(stop(_), _, _, wheels(0.0, 0.0)) :-
     !.
 intention_wheels(I, _, _, _) :-
     domain_error(intention, I).
+
+%   The ball is near enough in front of a robot (on its side towards
+%   the opponent goal) for it to go through the ball at the goal.
+ball_at_hand(BX, BY, RX, RY) :-
+    (BX - RX)**2 + (BY - RY)**2 < 0.40**2,
+    RX < BX.
 
 %   Turn in place (bidirectionally: a cube has two usable faces for
 %   blocking) towards heading Want.
