@@ -151,7 +151,7 @@ spread(K, cell(C, R0), cell(C, R)) :-
 backing_cell(cell(BC, BR), cell(C, R)) :-
     grid_size(_, Rows),
     Mid is (Rows + 1) // 2,
-    C is max(1, BC - 2),
+    C is max(1, BC - 1),
     R is BR + sign(BR - Mid)*min(2, abs(BR - Mid)).
 
 %   In front of the opponent goal on the side away from the ball: where
