@@ -31,7 +31,7 @@ timeout_seconds(30).
 
 main :-
     timeout_seconds(Timeout),
-    format("~w~t~28|~w~t~40|~w~t~50|~w~n", [instance, seconds, steps, nodes]),
+    format("~w~t~28|~w~t~42|~w~t~56|~w~n", [instance, seconds, steps, nodes]),
     run(blocks, sussman,
         [on(c, a), on(a, table), on(b, table), clear(c), clear(b)],
         [on(a, b), on(b, c)], [depth(10), time_limit(Timeout)]),
@@ -62,13 +62,13 @@ run(Domain, Name, State, Goals, Options) :-
     (   Result = plan(Plan, stats(Nodes, _, Seconds))
     ->  plan_steps(Plan, Steps),
         length(Steps, Length),
-        format("~w~t~28|~3f~t~40|~d~t~50|~d~n", [Name, Seconds, Length, Nodes])
+        format("~w~t~28|~3f~t~42|~d~t~56|~d~n", [Name, Seconds, Length, Nodes])
     ;   Result = no_plan(Why, stats(Nodes, _, Seconds))
-    ->  format("~w~t~28|~3f~t~40|~w~t~50|~d~n", [Name, Seconds, Why, Nodes])
+    ->  format("~w~t~28|~3f~t~42|~w~t~56|~d~n", [Name, Seconds, Why, Nodes])
     ;   Result = resource_error(Limit),
         statistics(cputime, T1),
         Seconds is T1 - T0,
-        format("~w~t~28|~3f~t~40|~w~t~50|~w~n", [Name, Seconds, out_of(Limit), '-'])
+        format("~w~t~28|~3f~t~42|~w~t~56|~w~n", [Name, Seconds, out_of(Limit), '-'])
     ).
 
 %!  blocks_instance(+N, +Seed, -State, -Goals) is det.
