@@ -437,53 +437,43 @@ poll_until(zmq_pollitem_t *items, int n, int64_t deadline, int *ready)
 /* Receive one frame within the deadline.  TRUE: got it; FALSE with no
  * exception: timed out; FALSE with an exception pending: error.
  */
+/* A non-blocking recv or send failed: TRUE to try it again (a signal was
+   handled, or the socket became ready before the deadline), FALSE when
+   the call fails (time-out, or an exception is pending). */
+static int
+retry_after(zsock *s, term_t st, const char *op, short events,
+	    int timeout_ms, int64_t deadline)
+{ int e = zmq_errno();
+
+  if ( e == EINTR )
+    return PL_handle_signals() >= 0;
+  if ( e != EAGAIN )
+    return zmq_raise(op, st);
+  if ( timeout_ms == 0 )
+    return FALSE;
+
+  zmq_pollitem_t item = { s->handle, 0, events, 0 };
+  int ready;
+  return poll_until(&item, 1, deadline, &ready) == WAIT_READY;
+}
+
 static int
 recv_frame(zsock *s, term_t st, zmq_msg_t *msg, int timeout_ms, int64_t deadline)
-{ for(;;)
-  { if ( zmq_msg_recv(msg, s->handle, ZMQ_DONTWAIT) >= 0 )
-      return TRUE;
-
-    int e = zmq_errno();
-    if ( e == EINTR )
-    { if ( PL_handle_signals() < 0 )
-	return FALSE;
-      continue;
-    }
-    if ( e != EAGAIN )
-      return zmq_raise("recv", st);
-    if ( timeout_ms == 0 )
-      return FALSE;
-
-    zmq_pollitem_t item = { s->handle, 0, ZMQ_POLLIN, 0 };
-    int ready;
-    if ( poll_until(&item, 1, deadline, &ready) != WAIT_READY )
+{ while ( zmq_msg_recv(msg, s->handle, ZMQ_DONTWAIT) < 0 )
+  { if ( !retry_after(s, st, "recv", ZMQ_POLLIN, timeout_ms, deadline) )
       return FALSE;
   }
+  return TRUE;
 }
 
 static int
 send_frame(zsock *s, term_t st, const char *data, size_t len, int flags,
 	   int timeout_ms, int64_t deadline)
-{ for(;;)
-  { if ( zmq_send(s->handle, data, len, flags|ZMQ_DONTWAIT) >= 0 )
-      return TRUE;
-
-    int e = zmq_errno();
-    if ( e == EINTR )
-    { if ( PL_handle_signals() < 0 )
-	return FALSE;
-      continue;
-    }
-    if ( e != EAGAIN )
-      return zmq_raise("send", st);
-    if ( timeout_ms == 0 )
-      return FALSE;
-
-    zmq_pollitem_t item = { s->handle, 0, ZMQ_POLLOUT, 0 };
-    int ready;
-    if ( poll_until(&item, 1, deadline, &ready) != WAIT_READY )
+{ while ( zmq_send(s->handle, data, len, flags|ZMQ_DONTWAIT) < 0 )
+  { if ( !retry_after(s, st, "send", ZMQ_POLLOUT, timeout_ms, deadline) )
       return FALSE;
   }
+  return TRUE;
 }
 
 static int
