@@ -3,12 +3,7 @@
     clean shutdown.  Real threads and message queues throughout.
 */
 
-:- prolog_load_context(directory, Dir),
-   atom_concat(Dir, '/../pl', PlDir),
-   (   user:file_search_path(cpop, PlDir)
-   ->  true
-   ;   asserta(user:file_search_path(cpop, PlDir))
-   ).
+:- ensure_loaded(cpop_path).
 
 :- use_module(cpop(agent)).
 :- use_module(cpop(domains/blocks), []).

@@ -3,12 +3,7 @@
     replayed cycle by cycle with assertions on the plan term.
 */
 
-:- prolog_load_context(directory, Dir),
-   atom_concat(Dir, '/../pl', PlDir),
-   (   user:file_search_path(cpop, PlDir)
-   ->  true
-   ;   asserta(user:file_search_path(cpop, PlDir))
-   ).
+:- ensure_loaded(cpop_path).
 
 :- use_module(cpop(continuouspop)).
 :- use_module(cpop(pop), [plan_steps/2]).

@@ -2,12 +2,7 @@
     conditions, limits and errors.
 */
 
-:- prolog_load_context(directory, Dir),
-   atom_concat(Dir, '/../pl', PlDir),
-   (   user:file_search_path(cpop, PlDir)
-   ->  true
-   ;   asserta(user:file_search_path(cpop, PlDir))
-   ).
+:- ensure_loaded(cpop_path).
 
 :- use_module(cpop(pop)).
 :- use_module(cpop(domains/blocks), []).
