@@ -55,7 +55,7 @@ main :-
 run(Domain, Name, State, Goals, Options) :-
     initial_plan(Goals, Plan0),
     garbage_collect,
-    statistics(cputime, T0),
+    get_time(T0),
     catch(pop_search(Domain, State, Plan0, Result, Options),
           error(resource_error(Limit), _),
           Result = resource_error(Limit)),
@@ -66,7 +66,7 @@ run(Domain, Name, State, Goals, Options) :-
     ;   Result = no_plan(Why, stats(Nodes, _, Seconds))
     ->  format("~w~t~28|~3f~t~42|~w~t~56|~d~n", [Name, Seconds, Why, Nodes])
     ;   Result = resource_error(Limit),
-        statistics(cputime, T1),
+        get_time(T1),
         Seconds is T1 - T0,
         format("~w~t~28|~3f~t~42|~w~t~56|~w~n", [Name, Seconds, out_of(Limit), '-'])
     ).
