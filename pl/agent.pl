@@ -1,58 +1,92 @@
 :- module(agent,
           [ planner_start/3,            % +Id, +Domain, +Options
             planner_post/2,             % +Id, +Perception
+            planner_post/3,             % +Id, +Seq, +Perception
             planner_take_action/2,      % +Id, -Action
             planner_wait_action/3,      % +Id, +TimeoutSeconds, -Action
             planner_step/4,             % +Id, +Perception, -Action, +Options
+            planner_answers/4,          % +Queue, +Seq, +Ids, -Answers
             planner_add_goals/2,        % +Id, +Goals
             planner_current_plan/2,     % +Id, -Plan
             planner_status/2,           % +Id, -Status
+            planner_cycle_times/2,      % +Id, -Milliseconds
+            planner_kill/1,             % +Id
             planner_stop/1,             % +Id
             current_planner/1,          % ?Id
+            percentiles/3,              % +Samples, -P50, -P99
             agent_run/1                 % +Options
           ]).
 :- use_module(continuouspop,
-              [ continuouspop_init/2, continuouspop/2, empty_plan/1, add_goals/1,
-                plan_goals/2
+              [ continuouspop_init/2, continuouspop_cycle/8, empty_plan/1,
+                add_goals/1, plan_goals/2
               ]).
-:- use_module(library(option), [option/2, option/3, select_option/4]).
+:- use_module(library(option), [option/2, option/3, select_option/3,
+                                select_option/4]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2, permission_error/3]).
 :- use_module(library(debug), [debug/3]).
 :- use_module(library(apply), [maplist/2, maplist/3]).
+:- use_module(library(lists), [member/2, nth0/3, selectchk/3]).
+
+:- multifile user:file_search_path/2.
+:- dynamic user:file_search_path/2.
+
+:- prolog_load_context(directory, Dir),
+   atom_concat(Dir, '/../build/lib', Lib),
+   (   user:file_search_path(cpop_lib, Lib)
+   ->  true
+   ;   assertz(user:file_search_path(cpop_lib, Lib))
+   ).
+
+:- use_foreign_library(cpop_lib(cpop_sched)).
 
 /** <module> Agent threads: a controller and its continuous planners
 
 The edge where threads and queues live (DESIGN.md: the controller never
 waits on a planner).  A *planner* is a thread running the continuous
-planner (continuouspop.pl) on its own beliefs, fed through two message
-queues:
+planner (continuouspop.pl) on its own beliefs.  It reads one message
+queue, its mailbox, and answers on an answers queue:
 
-  - the perception queue holds at most ONE perception: planner_post/2
-    replaces a pending one (the newest wins; a planner that falls behind
-    skips stale states instead of working through a backlog);
-  - the action queue holds the planner's newest answer, `action(Seq,
-    Action)`, Seq the sequence number of the perception it answers.
+  - the mailbox holds at most ONE perception: a post replaces a pending
+    one (the newest wins; a planner that falls behind skips stale states
+    instead of working through a backlog); goals given at run time and
+    requests (the current plan) queue behind it in order;
+  - each answer is `answer(Id, Seq, Action, Outcome)`, Seq the sequence
+    number of the perception it answers, Outcome `planned` or `replan`
+    as remove_flaw/5.  The answers queue is the planner's own, or one
+    that several planners share (option answers/1): a controller of
+    many planners then reads them all in one place.
 
-Goals given at run time (planner_add_goals/2) travel on a third queue and
-join the plan at the planner's next cycle.  One controller can drive
-several planners (one per robot), each named by an Id of the caller's
-choice:
+One controller can drive several planners (one per robot), each named
+by an Id of the caller's choice:
 
   - planner_start(+Id, +Domain, +Options) starts one;
   - planner_post(+Id, +Perception) and planner_take_action(+Id, -Action)
     are the asynchronous pair: post the newest state, take whatever the
     planner has left (never blocking; fails when there is nothing new);
+    planner_post(+Id, +Seq, +Perception) posts under a sequence number
+    of the caller's (a frame's), for a shared answers queue;
   - planner_wait_action(+Id, +Timeout, -Action) waits at most Timeout;
   - planner_step(+Id, +Perception, -Action, +Options) is the lockstep
     call: post the perception and wait for the answer to exactly that
-    perception; with a node budget (max_nodes) instead of a time limit
-    the answers do not depend on the machine's speed;
-  - planner_current_plan/2, planner_status/2, planner_stop/1.
+    perception; planner_answers/4 is the same for several planners on a
+    shared queue.  With a node budget (max_nodes) instead of a time
+    limit the answers do not depend on the machine's speed;
+  - planner_current_plan/2, planner_status/2, planner_cycle_times/2,
+    planner_stop/1.
 
-A planner whose cycle throws is logged with print_message/2 and
-restarted with a fresh plan (its goals kept); a perception it was
-answering gets `noop`, so a lockstep caller is never left waiting.  The
-controller keeps running meanwhile.
+A perception is by default the state itself, a list of ground atoms.  A
+perception hook (option perception_hook/1) turns any posted term into
+the state and the goals the planner is to pursue now (a team's goal
+generator choosing per robot), run in the planner's thread; when those
+goals change, a plan that no longer pursues them is dropped for a fresh
+one (goal replacement).  Every cycle goes through continuouspop_cycle/8:
+a perception equal to the previous one on a plan that the previous
+cycle left unchanged is answered at once (a fixed point of the repair).
+
+A planner whose cycle throws (or that is made to, planner_kill/1) is
+logged with print_message/2 and goes on with a fresh plan (its goals
+kept); a perception it was answering gets `noop`, so a lockstep caller
+is never left waiting.  The controller keeps running meanwhile.
 
 agent_run/1 is the generic two-thread agent: the calling thread is the
 controller, cycling at a fixed period, executing the planner's action or,
@@ -65,24 +99,43 @@ with a reactive strategy").
     agent_run(:).
 
 :- dynamic
-    planner_record/5,                   % Id, Thread, PerceptionQ, ActionQ, GoalQ
-    planner_plan/2,                     % Id, Plan
+    planner_record/5,                   % Id, Thread, Mailbox, Answers, OwnAnswers
     planner_stats/2,                    % Id, stats(...)
+    planner_cycle/2,                    % Id, Milliseconds
     planner_seq/2.                      % Id, LastPostedSeq
 
 %!  planner_start(+Id, +Domain, +Options) is det.
 %
 %   Start a planner thread for Domain.  Options are those of
 %   continuouspop_init/2 (goals/1, goal_source/1, max_nodes/1,
-%   time_limit/1) and depth(DB), the depth bound (default 12).
+%   time_limit/1) and
+%
+%     - depth(+DB): the depth bound (default 12);
+%     - perception_hook(:Hook): each posted Perception becomes the
+%       state and the goals by `call(Hook, Perception, Given, State,
+%       Desired)` in the planner's thread: Given are the goals added at
+%       run time that the plan still pursues, State the list of ground
+%       atoms believed, Desired the goals to pursue (the goal source,
+%       in place of goal_source/1).  A plan whose goals lack one of
+%       Desired and hold none of Given starts again from the empty plan.
+%       Hook must be a function of Perception and Given (the fixed point
+%       of continuouspop_cycle/8 relies on it);
+%     - answers(+Queue): answer on Queue, shared with other planners,
+%       instead of a queue of the planner's own;
+%     - nice(+N): the planner thread's OS nice value (set_thread_nice/1
+%       of c/cpop_sched.c), e.g. 10 to keep a controller thread of the
+%       same process ahead of its planners on few cores.
+%
+%   The planner is set up (continuouspop_init/2) before planner_start/3
+%   returns, so a bad option raises here.
 %
 %   @error permission_error(create, planner, Id) if Id is running.
 %   @error existence_error(module, Domain) if Domain is not loaded.
 
-planner_start(Id, Domain, M:Options) :-
+planner_start(Id, Domain, M:Options0) :-
     must_be(ground, Id),
     must_be(atom, Domain),
-    must_be(list, Options),
+    must_be(list, Options0),
     (   current_module(Domain)
     ->  true
     ;   existence_error(module, Domain)
@@ -91,21 +144,48 @@ planner_start(Id, Domain, M:Options) :-
     ->  permission_error(create, planner, Id)
     ;   true
     ),
-    option(depth(DB), Options, 12),
+    select_option(depth(DB), Options0, Options1, 12),
     must_be(nonneg, DB),
-    qualify_options(Options, M, Options1),
-    message_queue_create(PQ),
-    message_queue_create(AQ),
-    message_queue_create(GQ),
-    retractall(planner_plan(Id, _)),
+    select_option(perception_hook(Hook0), Options1, Options2, none),
+    select_option(nice(Nice), Options2, Options3, none),
+    (   Nice == none
+    ->  true
+    ;   must_be(between(-20, 19), Nice)
+    ),
+    (   Hook0 == none
+    ->  Hook = none
+    ;   Hook = M:Hook0
+    ),
+    (   select_option(answers(AQ), Options3, Options4)
+    ->  Own = false
+    ;   message_queue_create(AQ),
+        Own = true,
+        Options4 = Options3
+    ),
+    qualify_options(Options4, M, Options5),
+    message_queue_create(Mailbox),
     retractall(planner_stats(Id, _)),
+    retractall(planner_cycle(Id, _)),
     retractall(planner_seq(Id, _)),
-    empty_plan(Empty),
-    assertz(planner_plan(Id, Empty)),
-    assertz(planner_stats(Id, stats(0, 0, 0, 0, 0, 0, 0.0, 0.0))),
+    empty_stats(Stats),
+    assertz(planner_stats(Id, Stats)),
     assertz(planner_seq(Id, 0)),
-    thread_create(planner_main(Id, Domain, DB, Options1, PQ, AQ, GQ), Thread, []),
-    assertz(planner_record(Id, Thread, PQ, AQ, GQ)).
+    Config = config(Id, DB, Hook, Nice, Mailbox, AQ),
+    thread_self(Me),
+    thread_create(planner_main(Domain, Options5, Config, Me), Thread, []),
+    thread_get_message(Me, planner_ready(Id, Ready)),
+    (   Ready == true
+    ->  assertz(planner_record(Id, Thread, Mailbox, AQ, Own))
+    ;   thread_join(Thread, _),
+        message_queue_destroy(Mailbox),
+        (   Own == true
+        ->  message_queue_destroy(AQ)
+        ;   true
+        ),
+        retractall(planner_stats(Id, _)),
+        retractall(planner_seq(Id, _)),
+        throw(Ready)
+    ).
 
 qualify_options([], _, []).
 qualify_options([O|Os], M, [Q|Qs]) :-
@@ -115,8 +195,8 @@ qualify_options([O|Os], M, [Q|Qs]) :-
     ),
     qualify_options(Os, M, Qs).
 
-planner(Id, Thread, PQ, AQ, GQ) :-
-    (   planner_record(Id, Thread, PQ, AQ, GQ)
+planner(Id, Thread, Mailbox, AQ) :-
+    (   planner_record(Id, Thread, Mailbox, AQ, _)
     ->  true
     ;   existence_error(planner, Id)
     ).
@@ -130,27 +210,43 @@ current_planner(Id) :-
 
 %!  planner_post(+Id, +Perception) is det.
 %
-%   Perception (a list of ground atoms, the whole current state) becomes
-%   the planner's next input, replacing one it has not taken yet.
+%   Perception (a list of ground atoms, the whole current state, or
+%   whatever the perception hook reads) becomes the planner's next
+%   input, replacing one it has not taken yet.
 %
 %   @error existence_error(planner, Id) if there is no such planner.
 
 planner_post(Id, Perception) :-
     post_perception(Id, Perception, _).
 
+%!  planner_post(+Id, +Seq, +Perception) is det.
+%
+%   As planner_post/2, the answer tagged with the caller's sequence
+%   number Seq (an integer, e.g. the frame's), for planner_answers/4.
+%   Do not mix with planner_post/2 and planner_step/4 on one planner:
+%   those number perceptions themselves.
+%
+%   @error existence_error(planner, Id) if there is no such planner.
+
+planner_post(Id, Seq, Perception) :-
+    must_be(integer, Seq),
+    planner(Id, _, Mailbox, _),
+    replace_perception(Mailbox, perception(Seq, Perception)).
+
 post_perception(Id, Perception, Seq) :-
-    planner(Id, _, PQ, _, _),
+    planner(Id, _, Mailbox, _),
     with_mutex(cpop_agent,
                (   retract(planner_seq(Id, Seq0)),
                    Seq is Seq0 + 1,
                    assertz(planner_seq(Id, Seq)),
-                   replace_message(PQ, perception(Seq, Perception))
+                   replace_perception(Mailbox, perception(Seq, Perception))
                )).
 
-%   A queue of one: drop what is pending, then send.
-replace_message(Q, Message) :-
-    (   thread_get_message(Q, _, [timeout(0)])
-    ->  replace_message(Q, Message)
+%   A queue of one for perceptions: drop the pending one, then send;
+%   goals and requests in the mailbox stay.
+replace_perception(Q, Message) :-
+    (   thread_get_message(Q, perception(_, _), [timeout(0)])
+    ->  replace_perception(Q, Message)
     ;   thread_send_message(Q, Message)
     ).
 
@@ -160,8 +256,8 @@ replace_message(Q, Message) :-
 %   `noop`).  Fails at once if there is none.
 
 planner_take_action(Id, Action) :-
-    planner(Id, _, _, AQ, _),
-    newest_action(AQ, 0, Action).
+    planner(Id, _, _, AQ),
+    newest_action(AQ, Id, 0, Action).
 
 %!  planner_wait_action(+Id, +Timeout, -Action) is semidet.
 %
@@ -170,8 +266,8 @@ planner_take_action(Id, Action) :-
 
 planner_wait_action(Id, Timeout, Action) :-
     must_be_seconds(Timeout),
-    planner(Id, _, _, AQ, _),
-    newest_action(AQ, Timeout, Action).
+    planner(Id, _, _, AQ),
+    newest_action(AQ, Id, Timeout, Action).
 
 must_be_seconds(S) :-
     must_be(number, S),
@@ -180,13 +276,13 @@ must_be_seconds(S) :-
     ;   domain_error(non_negative_seconds, S)
     ).
 
-newest_action(AQ, Timeout, Action) :-
-    thread_get_message(AQ, action(_, A0), [timeout(Timeout)]),
-    newer_action(AQ, A0, Action).
+newest_action(AQ, Id, Timeout, Action) :-
+    thread_get_message(AQ, answer(Id, _, A0, _), [timeout(Timeout)]),
+    newer_action(AQ, Id, A0, Action).
 
-newer_action(AQ, A0, Action) :-
-    (   thread_get_message(AQ, action(_, A1), [timeout(0)])
-    ->  newer_action(AQ, A1, Action)
+newer_action(AQ, Id, A0, Action) :-
+    (   thread_get_message(AQ, answer(Id, _, A1, _), [timeout(0)])
+    ->  newer_action(AQ, Id, A1, Action)
     ;   Action = A0
     ).
 
@@ -198,162 +294,338 @@ newer_action(AQ, A0, Action) :-
 
 planner_step(Id, Perception, Action, Options) :-
     option(timeout(Timeout), Options, infinite),
-    planner(Id, _, _, AQ, _),
+    planner(Id, _, _, AQ),
     post_perception(Id, Perception, Seq),
     (   Timeout == infinite
     ->  Deadline = infinite
     ;   get_time(Now),
         Deadline is Now + Timeout
     ),
-    answer_to(AQ, Seq, Deadline, Action).
+    answer_to(AQ, Id, Seq, Deadline, Action).
 
-answer_to(AQ, Seq, Deadline, Action) :-
+answer_to(AQ, Id, Seq, Deadline, Action) :-
     (   Deadline == infinite
-    ->  thread_get_message(AQ, action(S, A))
+    ->  thread_get_message(AQ, answer(Id, S, A, _))
     ;   get_time(Now),
         Left is max(0, Deadline - Now),
-        thread_get_message(AQ, action(S, A), [timeout(Left)])
+        thread_get_message(AQ, answer(Id, S, A, _), [timeout(Left)])
     ),
     (   S == Seq
     ->  Action = A
-    ;   answer_to(AQ, Seq, Deadline, Action)
+    ;   answer_to(AQ, Id, Seq, Deadline, Action)
+    ).
+
+%!  planner_answers(+Queue, +Seq, +Ids, -Answers) is det.
+%
+%   Lockstep for several planners answering on the shared Queue: wait
+%   for the answer of every planner in Ids to its perception Seq
+%   (posted with planner_post/3).  Answers is a list Id-answer(Action,
+%   Outcome), in the order they came.  Answers to older perceptions are
+%   dropped.  A planner that gives no answer for a second is given up
+%   (it is missing from Answers), so a caller is never stuck.
+
+planner_answers(_, _, [], []) :- !.
+planner_answers(Q, Seq, Ids, Answers) :-
+    (   thread_get_message(Q, answer(Id, S, A, O), [timeout(1.0)])
+    ->  (   S =:= Seq,
+            selectchk(Id, Ids, Rest)
+        ->  Answers = [Id-answer(A, O)|Answers1],
+            planner_answers(Q, Seq, Rest, Answers1)
+        ;   planner_answers(Q, Seq, Ids, Answers)
+        )
+    ;   Answers = []
     ).
 
 %!  planner_add_goals(+Id, +Goals) is det.
 %
-%   Goals join the planner's plan at its next cycle.
+%   Goals join the planner's plan at its next cycle and are kept before
+%   the goal source's until they hold.
 
 planner_add_goals(Id, Goals) :-
     must_be(list, Goals),
-    planner(Id, _, _, _, GQ),
-    thread_send_message(GQ, goals(Goals)).
+    planner(Id, _, Mailbox, _),
+    thread_send_message(Mailbox, goals(Goals)).
 
 %!  planner_current_plan(+Id, -Plan) is det.
 %
-%   Plan is the planner's plan after its latest cycle.
+%   Plan is the planner's plan after its latest cycle.  The planner is
+%   asked for it (between cycles): a plan is not copied out of the
+%   thread every cycle, only when someone looks.
+%
+%   @error existence_error(planner, Id) if there is no such planner.
+%   @error timeout_error(current_plan, Id) if the planner does not
+%   answer within 10 seconds.
 
 planner_current_plan(Id, Plan) :-
-    planner(Id, _, _, _, _),
-    planner_plan(Id, Plan).
+    planner(Id, _, Mailbox, _),
+    thread_self(Me),
+    thread_send_message(Mailbox, plan(Me)),
+    (   thread_get_message(Me, planner_plan(Id, Plan0), [timeout(10)])
+    ->  Plan = Plan0
+    ;   throw(error(timeout_error(current_plan, Id), _))
+    ).
 
 %!  planner_status(+Id, -Status) is det.
 %
 %   Status is a dict with keys cycles, plans (cycles whose repair
-%   succeeded), actions, noops, replans (failed repairs), restarts,
-%   cycle_mean_s and cycle_max_s.
+%   succeeded), new_plans (cycles whose plan gained a step), actions,
+%   noops, replans (failed repairs), resets (plans dropped for new
+%   goals, goal replacement), restarts, fixed_points (cycles answered
+%   at a fixed point, continuouspop_cycle/8), cycle_mean_s and
+%   cycle_max_s.
 
 planner_status(Id, Status) :-
-    planner(Id, _, _, _, _),
-    planner_stats(Id, stats(Cycles, Plans, Actions, Noops, Replans, Restarts,
-                            Total, Max)),
+    planner(Id, _, _, _),
+    planner_stats(Id, stats(Cycles, Plans, New, Actions, Noops, Replans,
+                            Resets, Restarts, Fixed, Total, Max)),
     (   Cycles > 0
     ->  Mean is Total / Cycles
     ;   Mean = 0.0
     ),
-    Status = planner_status{cycles: Cycles, plans: Plans, actions: Actions,
-                            noops: Noops, replans: Replans, restarts: Restarts,
+    Status = planner_status{cycles: Cycles, plans: Plans, new_plans: New,
+                            actions: Actions, noops: Noops,
+                            replans: Replans, resets: Resets,
+                            restarts: Restarts, fixed_points: Fixed,
                             cycle_mean_s: Mean, cycle_max_s: Max}.
+
+%!  planner_cycle_times(+Id, -Milliseconds) is det.
+%
+%   Milliseconds are the wall times of the planner's cycles, newest
+%   first.
+
+planner_cycle_times(Id, Ms) :-
+    planner(Id, _, _, _),
+    findall(T, planner_cycle(Id, T), Ms0),
+    reverse_list(Ms0, [], Ms).
+
+reverse_list([], Acc, Acc).
+reverse_list([X|Xs], Acc, Ys) :-
+    reverse_list(Xs, [X|Acc], Ys).
+
+%!  planner_kill(+Id) is det.
+%
+%   Make the planner's thread raise `killed_by_request` wherever it is
+%   (a fault, for tests): it recovers as from any exception.
+
+planner_kill(Id) :-
+    planner(Id, Thread, _, _),
+    catch(thread_signal(Thread, throw(killed_by_request)), _, true).
+
+%!  percentiles(+Samples, -P50, -P99) is det.
+%
+%   The median and the 99th percentile of a list of numbers (0.0 for
+%   none).
+
+percentiles([], 0.0, 0.0) :- !.
+percentiles(Samples, P50, P99) :-
+    msort(Samples, Sorted),
+    length(Sorted, N),
+    I50 is min(N - 1, floor(N*0.5)),
+    I99 is min(N - 1, floor(N*0.99)),
+    nth0(I50, Sorted, P50),
+    nth0(I99, Sorted, P99).
 
 %!  planner_stop(+Id) is det.
 %
 %   Stop the planner after its current cycle, wait for its thread and
-%   free its queues.
+%   free its queues (a shared answers queue is the caller's to free).
 
 planner_stop(Id) :-
-    planner(Id, Thread, PQ, AQ, GQ),
-    replace_message(PQ, stop),
+    planner_record(Id, Thread, Mailbox, AQ, Own),
+    !,
+    thread_send_message(Mailbox, stop),
     thread_join(Thread, _),
     retractall(planner_record(Id, _, _, _, _)),
-    maplist(message_queue_destroy, [PQ, AQ, GQ]),
-    retractall(planner_plan(Id, _)),
+    message_queue_destroy(Mailbox),
+    (   Own == true
+    ->  message_queue_destroy(AQ)
+    ;   true
+    ),
     retractall(planner_stats(Id, _)),
+    retractall(planner_cycle(Id, _)),
     retractall(planner_seq(Id, _)).
+planner_stop(Id) :-
+    existence_error(planner, Id).
 
                  /*******************************
                  *        PLANNER THREAD        *
                  *******************************/
 
 :- thread_local
-    in_flight/1.                        % Seq of the perception being answered
+    in_flight/1,                        % Seq of the perception being answered
+    run_time_goal/1,                    % a goal of planner_add_goals/2 not yet met
+    desired/1.                          % the perception hook's Desired
 
-planner_main(Id, Domain, DB, Options, PQ, AQ, GQ) :-
-    continuouspop_init(Domain,
-                       [ perceive(next_perception(PQ, GQ)),
-                         execute(publish(Id, AQ))
-                       | Options
-                       ]),
-    planner_loop(Id, DB, AQ).
-
-planner_loop(Id, DB, AQ) :-
-    empty_plan(Plan0),
-    catch(continuouspop(Plan0, DB), E, true),
+planner_main(Domain, Options, Config, Creator) :-
+    Config = config(Id, _, _, _, _, _),
+    catch(planner_init(Domain, Options, Config), E, true),
     (   var(E)
-    ->  true
-    ;   print_message(error, cpop_planner_restarted(Id, E)),
-        update_stats(Id, restart, 0),
-        (   retract(in_flight(Seq))
-        ->  thread_send_message(AQ, action(Seq, noop))
-        ;   true
-        ),
-        planner_plan(Id, Plan),
-        plan_goals(Plan, Goals),
-        add_goals(Goals),
-        planner_loop(Id, DB, AQ)
+    ->  empty_plan(Plan0),
+        planner_loop(Config, Plan0, Creator)
+    ;   thread_send_message(Creator, planner_ready(Id, E))
     ).
 
-%   The perceive hook of continuouspop/2: block for the next perception,
-%   taking run-time goals first; `stop` ends the loop.
-next_perception(PQ, GQ, Percepts) :-
-    thread_get_message(PQ, Message),
-    forall(thread_get_message(GQ, goals(Goals), [timeout(0)]),
-           add_goals(Goals)),
-    Message = perception(Seq, Percepts),
+planner_init(Domain, Options, Config) :-
+    Config = config(_, _, Hook, Nice, _, _),
+    (   Nice == none
+    ->  true
+    ;   set_thread_nice(Nice)
+    ),
+    (   Hook == none
+    ->  Options1 = Options
+    ;   select_option(goal_source(_), Options, Options0, none),
+        Options1 = [goal_source(desired_goals)|Options0]
+    ),
+    continuouspop_init(Domain, Options1),
+    forall(( option(goals(Goals), Options), member(G, Goals) ),
+           assertz(run_time_goal(G))).
+
+%   The goal source when there is a perception hook.
+desired_goals(Goals) :-
+    desired(Goals),
+    Goals \== [].
+
+%   One message at a time; an exception anywhere in handling one (a
+%   cycle that throws, or planner_kill/1) is recovered from, so only
+%   `stop` ends the thread.  The creator is told the planner is ready
+%   from within the first iteration's catch/3: from then on nothing
+%   thrown at the thread ends it.
+planner_loop(Config, Plan0, Creator) :-
+    Config = config(Id, _, _, _, Mailbox, _),
+    catch(( (   Creator == none
+            ->  true
+            ;   thread_send_message(Creator, planner_ready(Id, true))
+            ),
+            thread_get_message(Mailbox, Message),
+            planner_message(Message, Config, Plan0, Next)
+          ),
+          E,
+          recover(E, Config, Plan0, Next)),
+    (   Next = continue(Plan)
+    ->  planner_loop(Config, Plan, none)
+    ;   true
+    ).
+
+planner_message(stop, _, _, stop).
+planner_message(goals(Goals), _, Plan, continue(Plan)) :-
+    add_goals(Goals),
+    forall(member(G, Goals), assertz(run_time_goal(G))).
+planner_message(plan(From), config(Id, _, _, _, _, _), Plan, continue(Plan)) :-
+    thread_send_message(From, planner_plan(Id, Plan)).
+planner_message(perception(Seq, Perception), Config, Plan0, continue(Plan)) :-
+    Config = config(Id, DB, Hook, _, _, AQ),
     retractall(in_flight(_)),
     assertz(in_flight(Seq)),
     get_time(T0),
-    nb_setval(cpop_cycle_start, T0).
-
-%   The execute hook: answer the perception and publish the plan.
-publish(Id, AQ, Action, Plan, Outcome) :-
-    retract(in_flight(Seq)),
+    findall(G, run_time_goal(G), Given),
+    perceive(Hook, Perception, Given, State, Desired),
+    replace_goals(Plan0, Desired, Given, Plan1, Reset),
+    continuouspop_cycle(State, ctx(Desired, Given), Plan1, DB, Plan, Action,
+                        Outcome, How),
+    plan_goals(Plan, Left),
+    forall(( run_time_goal(G), \+ memberchk(G, Left) ),
+           retract(run_time_goal(G))),
     get_time(T1),
-    nb_getval(cpop_cycle_start, T0),
     Elapsed is T1 - T0,
-    (   Action == noop
-    ->  Kind = noop
-    ;   Kind = action
-    ),
-    update_stats(Id, Outcome, 0),
-    update_stats(Id, Kind, Elapsed),
-    with_mutex(cpop_agent,
-               (   retractall(planner_plan(Id, _)),
-                   assertz(planner_plan(Id, Plan))
-               )),
-    thread_send_message(AQ, action(Seq, Action)).
+    new_plan(Outcome, Plan0, Plan, Action, New),
+    update_stats(Id, cycle(Outcome, New, Reset, Action, How, Elapsed)),
+    Ms is Elapsed*1000,
+    assertz(planner_cycle(Id, Ms)),
+    retract(in_flight(Seq)),
+    thread_send_message(AQ, answer(Id, Seq, Action, Outcome)).
 
-update_stats(Id, Event, Elapsed) :-
+perceive(none, State, _, State, []) :-
+    !.
+perceive(Hook, Perception, Given, State, Desired) :-
+    call(Hook, Perception, Given, State, Desired),
+    retractall(desired(_)),
+    assertz(desired(Desired)).
+
+%   Goal replacement: a plan that no longer pursues the desired goals,
+%   and holds no run-time goal, is dropped.
+replace_goals(Plan0, Desired, Given, Plan, Reset) :-
+    plan_goals(Plan0, Goals),
+    (   Goals \== [],
+        member(D, Desired),
+        \+ memberchk(D, Goals),
+        \+ ( member(G, Goals), memberchk(G, Given) )
+    ->  empty_plan(Plan),
+        Reset = true
+    ;   Plan = Plan0,
+        Reset = false
+    ).
+
+%   A plan was found this cycle: the plan, or the action taken out of it,
+%   holds a step the previous plan did not have.
+new_plan(planned, plan(As0, _, _, _, _), plan(As, _, _, _, _), Action, New) :-
+    !,
+    (   (   member(act(_, A), As)
+        ;   Action \== noop,
+            A = Action
+        ),
+        \+ memberchk(act(_, A), As0)
+    ->  New = true
+    ;   New = false
+    ).
+new_plan(_, _, _, _, false).
+
+%   After an exception: log it, answer the perception in hand with noop,
+%   go on with a fresh plan of the same goals.
+recover(E, Config, Plan0, continue(Plan)) :-
+    Config = config(Id, _, _, _, _, AQ),
+    print_message(error, cpop_planner_restarted(Id, E)),
+    update_stats(Id, restart),
+    (   retract(in_flight(Seq))
+    ->  thread_send_message(AQ, answer(Id, Seq, noop, replan))
+    ;   true
+    ),
+    plan_goals(Plan0, Goals),
+    add_goals(Goals),
+    empty_plan(Plan).
+
+empty_stats(stats(0, 0, 0, 0, 0, 0, 0, 0, 0, 0.0, 0.0)).
+
+update_stats(Id, Event) :-
     with_mutex(cpop_agent,
                (   retract(planner_stats(Id, S0)),
-                   stats_event(Event, Elapsed, S0, S),
+                   stats_event(Event, S0, S),
                    assertz(planner_stats(Id, S))
                )).
 
-stats_event(restart, _, stats(C, P, A, N, R, X, T, M), stats(C, P, A, N, R, X1, T, M)) :-
+stats_event(restart,
+            stats(C, P, NP, A, N, R, Z, X, F, T, M),
+            stats(C, P, NP, A, N, R, Z, X1, F, T, M)) :-
     X1 is X + 1.
-stats_event(replan, _, stats(C, P, A, N, R, X, T, M), stats(C, P, A, N, R1, X, T, M)) :-
-    R1 is R + 1.
-stats_event(planned, _, stats(C, P, A, N, R, X, T, M), stats(C, P1, A, N, R, X, T, M)) :-
-    P1 is P + 1.
-stats_event(action, E, stats(C, P, A, N, R, X, T, M), stats(C1, P, A1, N, R, X, T1, M1)) :-
+stats_event(cycle(Outcome, New, Reset, Action, How, E),
+            stats(C, P, NP, A, N, R, Z, X, F, T, M),
+            stats(C1, P1, NP1, A1, N1, R1, Z1, X, F1, T1, M1)) :-
     C1 is C + 1,
-    A1 is A + 1,
     T1 is T + E,
-    M1 is max(M, E).
-stats_event(noop, E, stats(C, P, A, N, R, X, T, M), stats(C1, P, A, N1, R, X, T1, M1)) :-
-    C1 is C + 1,
-    N1 is N + 1,
-    T1 is T + E,
-    M1 is max(M, E).
+    M1 is max(M, E),
+    (   Outcome == planned
+    ->  P1 is P + 1,
+        R1 = R
+    ;   P1 = P,
+        R1 is R + 1
+    ),
+    (   New == true
+    ->  NP1 is NP + 1
+    ;   NP1 = NP
+    ),
+    (   Reset == true
+    ->  Z1 is Z + 1
+    ;   Z1 = Z
+    ),
+    (   Action == noop
+    ->  N1 is N + 1,
+        A1 = A
+    ;   A1 is A + 1,
+        N1 = N
+    ),
+    (   How == fixed_point
+    ->  F1 is F + 1
+    ;   F1 = F
+    ).
 
                  /*******************************
                  *          AGENT LOOP          *

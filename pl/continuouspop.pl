@@ -3,6 +3,7 @@
             continuouspop/2,            % +Plan, +DepthBound
             remove_flaw/4,              % +Plan0, +DepthBound, -Plan, -Action
             remove_flaw/5,              % +Plan0, +DepthBound, -Plan, -Action, -Outcome
+            continuouspop_cycle/8,      % +Percepts, +Context, +Plan0, +DB, -Plan, -Action, -Outcome, -How
             update_effects/1,           % +Percepts
             add_goals/1,                % +Goals
             holds/2,                    % ?Fluent, ?Time
@@ -71,7 +72,9 @@ are known to remove_flaw/4 only through that thread-local setting.
 :- thread_local
     holds/2,
     setting/2,
-    pending_goal/1.
+    pending_goal/1,
+    believed/1,                         % Percepts of the newest update_effects/1
+    fixed_point/5.                      % Percepts, Context, Plan, Action, Outcome
 
 %!  holds(?Fluent, ?Time) is nondet.
 %
@@ -108,6 +111,8 @@ continuouspop_init(Domain, M:Options) :-
     retractall(setting(_, _)),
     retractall(holds(_, _)),
     retractall(pending_goal(_)),
+    retractall(believed(_)),
+    retractall(fixed_point(_, _, _, _, _)),
     assertz(setting(domain, Domain)),
     option(goals(Goals), Options, []),
     must_be(list, Goals),
@@ -169,7 +174,9 @@ update_effects(Percepts) :-
     must_be(list, Percepts),
     maplist(must_be_atom, Percepts),
     retractall(holds(_, _)),
-    forall(member(P, Percepts), assertz(holds(P, init))).
+    retractall(believed(_)),
+    forall(member(P, Percepts), assertz(holds(P, init))),
+    assertz(believed(Percepts)).
 
 must_be_atom(P) :-
     must_be(callable, P),
@@ -222,6 +229,59 @@ remove_flaw(Plan0, DB, Plan, Action, Outcome) :-
         plan_goals(Plan3, Goals),
         initial_plan(Goals, Plan),
         debug(cpop(continuous), 'repair failed: fresh plan for ~p', [Goals])
+    ).
+
+%!  continuouspop_cycle(+Percepts, +Context, +Plan0, +DB, -Plan, -Action,
+%!                      -Outcome, -How) is det.
+%
+%   One cycle of the paper's loop on a perception: update_effects/1 with
+%   Percepts, then remove_flaw/5, with a short cut at a fixed point.
+%   Context is a ground term standing for everything else the cycle
+%   reads that the caller sets per perception (say, the goal a goal
+%   generator gave, or a waypoint map the domain consults); the caller
+%   promises that equal Percepts and Context mean equal such settings.
+%
+%   remove_flaw/5 is a function of the plan, the beliefs, the pending
+%   goals and, when the plan has no goal, the goal source; its search is
+%   deterministic when bounded in nodes only.  So when the previous
+%   cycle gave back the very plan it was given (Plan == Plan0: say a
+%   repair that failed, whose fresh plan is the plan it started from),
+%   and this cycle has the same Percepts, Context and plan, no pending
+%   goal, a plan with goals (the source is not consulted) and no time
+%   limit, it would compute the same answer again: the previous Plan,
+%   Action and Outcome are given at once and How is `fixed_point`.
+%   Otherwise the cycle runs in full and How is `repaired`.
+%   The beliefs are not asserted again when Percepts equal the previous
+%   ones.
+%
+%   @error as update_effects/1 for Percepts that are not ground atoms.
+
+continuouspop_cycle(Percepts, Context, Plan0, DB, Plan, Action, Outcome, How) :-
+    (   believed(Believed),
+        Believed == Percepts
+    ->  true
+    ;   update_effects(Percepts)
+    ),
+    (   fixed_point(Percepts1, Context1, Plan1, Action0, Outcome0),
+        Percepts1 == Percepts,
+        Context1 == Context,
+        Plan1 == Plan0,
+        \+ pending_goal(_)
+    ->  Plan = Plan0,
+        Action = Action0,
+        Outcome = Outcome0,
+        How = fixed_point
+    ;   retractall(fixed_point(_, _, _, _, _)),
+        remove_flaw(Plan0, DB, Plan, Action, Outcome),
+        How = repaired,
+        (   Plan == Plan0,
+            plan_goals(Plan0, [_|_]),
+            setting_value(search_options, SearchOptions),
+            \+ memberchk(time_limit(_), SearchOptions),
+            ground(Context)
+        ->  assertz(fixed_point(Percepts, Context, Plan, Action, Outcome))
+        ;   true
+        )
     ).
 
 %!  plan_goals(+Plan, -Goals) is det.

@@ -27,17 +27,18 @@
 :- use_module(reactive, [reactive_action/4, role/3]).
 :- use_module(actions, [execute_action/3]).
 :- use_module(representation, [intention_achieved/2]).
-:- use_module(deliberation, [deliberation_start/3, deliberation_post/6,
-                             deliberation_actions/5, deliberation_add_goal/3,
-                             deliberation_plan/3, deliberation_stop/1,
-                             deliberation_status/2, percentiles/3]).
+:- use_module(representation, [situation_waypoints/4, set_waypoints/2]).
+:- use_module(agent, [planner_start/3, planner_post/3, planner_answers/4,
+                      planner_add_goals/2, planner_current_plan/2,
+                      planner_status/2, planner_cycle_times/2, planner_stop/1,
+                      current_planner/1, percentiles/3]).
 
 /** <module> The soccer team process
 
 A team is one controller thread that owns the team's ZeroMQ socket (a
 DEALER connected to the simulator's ROUTER, docs/protocol.md) and answers
 every frame, and, for the deliberative strategy, one continuous-POP
-planner thread per field player (deliberation.pl over agent.pl).
+planner thread per field player (agent.pl), named Side-Robot.
 
 Each frame the controller (the paper's agent cycle):
 
@@ -90,6 +91,11 @@ work while the match runs.
 %     - sync(+Bool): synchronous mode (default false);
 %     - max_nodes(+N), depth(+DB): the planners' search budget per
 %       repair and depth bound (defaults 400 and 8);
+%     - planner_nice(+N): the planner threads' OS nice value (default
+%       10 when asynchronous: the controller thread, at the process's
+%       own priority, then never waits for a core its planners hold;
+%       unchanged when synchronous, where the controller waits for
+%       them anyway);
 %     - exit_at_end(+Bool): stop when the match ends (default false
 %       here, true for team_run/2).
 %
@@ -201,7 +207,7 @@ team_status(Side) :-
 
 add_goal(Robot, Goal) :-
     robot_team(Robot, Side),
-    deliberation_add_goal(Side, Robot, Goal).
+    planner_add_goals(Side-Robot, [Goal]).
 
 %!  current_plan(+Robot, -Plan) is det.
 %
@@ -212,11 +218,12 @@ add_goal(Robot, Goal) :-
 
 current_plan(Robot, Plan) :-
     robot_team(Robot, Side),
-    deliberation_plan(Side, Robot, Plan).
+    planner_current_plan(Side-Robot, Plan).
 
 robot_team(Robot, Side) :-
     (   running(Side, _, Options),
-        option(strategy(deliberative), Options, deliberative)
+        option(strategy(deliberative), Options, deliberative),
+        current_planner(Side-Robot)
     ->  true
     ;   existence_error(planner, Robot)
     ).
@@ -269,6 +276,7 @@ run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
     State0 = ctl{side:Side, strategy:Strategy, name:Name, socket:Socket,
                  options:Options, sync:Sync, players:[],
                  memory:Memory, chaser:none, intentions:[],
+                 posted:[], settled:[],
                  deliberating:false, last_msg:Now, last_hello:0.0,
                  stats:Stats0},
     setup_call_cleanup(
@@ -290,7 +298,7 @@ write_statistics(File, Stats) :-
         close(Out)).
 
 stop_deliberation(Side) :-
-    catch(deliberation_stop(Side), E, print_message(warning, E)).
+    catch(planners_stop(Side), E, print_message(warning, E)).
 
 send_hello(State0, State) :-
     zmq_send_json(State0.socket,
@@ -413,7 +421,8 @@ start_players(Field, State0, State) :-
         (   State1.strategy == deliberative,
             State1.deliberating == false
         ->  field_players(Players, Deliberators),
-            deliberation_start(State1.side, Deliberators, State1.options),
+            planners_start(State1.side, Deliberators, State1.sync,
+                           State1.options),
             State = State1.put(deliberating, true)
         ;   State = State1
         )
@@ -483,11 +492,10 @@ decide(World, Beliefs, State0, State, Wheels) :-
                   live_intention(A, Since, World, Beliefs)
                 ),
                 Busy),
-        deliberation_post(State0.side, World.seq, Beliefs, Desires, Busy,
-                          Posted),
-        deliberation_actions(State0.side, State0.sync, World.seq, Posted,
-                             Actions),
-        State1 = State0.put(chaser, Chaser)
+        planners_post(World.seq, Beliefs, Desires, Busy, Posted,
+                      State0, State01),
+        planners_actions(World.seq, Posted, State01, State02, Actions),
+        State1 = State02.put(chaser, Chaser)
     ;   Desires = [],
         Actions = [],
         State1 = State0
@@ -563,6 +571,182 @@ intention_timeout(carry(_, _, _), 2.5).
 intention_timeout(kick(_, _, _), 0.6).
 
                  /*******************************
+                 *           PLANNERS           *
+                 *******************************/
+
+%   One planner per field player, named Side-Name, all answering on the
+%   side's one answers queue. Each cycle the planner's perception hook
+%   (robot_perception/5) sets the robot's waypoint map from its beliefs
+%   and makes goalgen's desire its goal; agent.pl does the rest (the
+%   queue of one, goal replacement, restart after an exception, the fixed
+%   point of an unchanged perception).
+
+:- dynamic answers_queue/2.             % Side, Queue
+
+planners_start(Side, Names, Sync, Options) :-
+    planners_stop(Side),
+    option(max_nodes(MaxNodes), Options, 400),
+    option(depth(DB), Options, 8),
+    (   Sync == true
+    ->  DefaultNice = none
+    ;   DefaultNice = 10
+    ),
+    option(planner_nice(Nice), Options, DefaultNice),
+    message_queue_create(Q),
+    assertz(answers_queue(Side, Q)),
+    forall(member(Name, Names),
+           planner_start(Side-Name, representation,
+                         [ perception_hook(robot_perception),
+                           answers(Q), max_nodes(MaxNodes), depth(DB),
+                           nice(Nice)
+                         ])).
+
+planners_stop(Side) :-
+    forall(current_planner(Side-Name),
+           catch(planner_stop(Side-Name), E, print_message(warning, E))),
+    forall(retract(answers_queue(Side, Q)),
+           catch(message_queue_destroy(Q), _, true)).
+
+%   The perception hook, in the planner's thread: the beliefs a robot's
+%   planner gets are its state; its desire is its goal.
+robot_perception(percept(Own, Goal), Given, Own, Desired) :-
+    situation_waypoints(Own, [Goal|Given], Waypoints, Shooting),
+    set_waypoints(Waypoints, Shooting),
+    (   Goal == none
+    ->  Desired = []
+    ;   Desired = [Goal]
+    ).
+
+%   Post each planner of the side the beliefs that bear on its goal (its
+%   own cell; for a goal on the ball also the ball, whether it carries
+%   it, and the opponents) and its desire from Desires (Name-Goal). A
+%   planner whose perception is the one it had last, and whose robot (in
+%   Busy) is still executing the intention it gave, or whose goal holds
+%   (settled), is not posted: at the grain of cells nothing has happened
+%   for it to plan about. Posted are the names posted.
+planners_post(Seq, Beliefs, Desires, Busy, Posted, State0, State) :-
+    Side = State0.side,
+    findall(Name, current_planner(Side-Name), Names),
+    foldl(post_one(Side, Seq, Beliefs, Desires, Busy, State0.settled),
+          Names, State0.posted-[], Last-Posted0),
+    reverse(Posted0, Posted),
+    State = State0.put(posted, Last).
+
+post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
+         Last0-Posted0, Last-Posted) :-
+    (   memberchk(Name-Goal, Desires)
+    ->  true
+    ;   Goal = none
+    ),
+    robot_beliefs(Name, Goal, Beliefs, Own),
+    (   memberchk(Name-Percept, Last0),
+        Percept == Own-Goal,
+        (   memberchk(Name, Busy)
+        ->  true
+        ;   memberchk(Name, Settled)
+        )
+    ->  Last = Last0,
+        Posted = Posted0
+    ;   planner_post(Side-Name, Seq, percept(Own, Goal)),
+        (   selectchk(Name-_, Last0, Last1)
+        ->  true
+        ;   Last1 = Last0
+        ),
+        Last = [Name-(Own-Goal)|Last1],
+        Posted = [Name|Posted0]
+    ).
+
+robot_beliefs(Name, Goal, Beliefs, Own) :-
+    (   Goal = waiting_at(_, _)
+    ->  include(own_belief(Name, position), Beliefs, Own)
+    ;   Goal = carrying(_, _)
+    ->  include(own_belief(Name, ball), Beliefs, Own)
+    ;   include(own_belief(Name, shot), Beliefs, Own)
+    ).
+
+own_belief(Name, _, waiting_at(Name, _)).
+own_belief(_, Kind, waiting_at(ball, _)) :-
+    Kind \== position.
+own_belief(Name, Kind, carrying(Name, ball)) :-
+    Kind \== position.
+own_belief(_, shot, waiting_at(opp(_), _)).
+
+%   The planners' answers, Name-Action. Synchronous: the answer to frame
+%   Seq of every planner posted; otherwise the newest answers that have
+%   arrived, without waiting. A planner that answered noop with its plan
+%   complete is settled: it has nothing to do until its perception
+%   changes.
+planners_actions(Seq, Posted, State0, State, Actions) :-
+    Side = State0.side,
+    answers_queue(Side, Q),
+    (   State0.sync == true
+    ->  findall(Side-Name, member(Name, Posted), Ids),
+        planner_answers(Q, Seq, Ids, Answers)
+    ;   findall(Id-answer(A, O),
+                thread_get_message(Q, answer(Id, _, A, O), [timeout(0)]),
+                All),
+        newest_per_robot(All, [], Answers)
+    ),
+    foldl(note_settled, Answers, State0.settled-Actions, Settled-[]),
+    State = State0.put(settled, Settled).
+
+note_settled(_-Name-answer(A, O), Settled0-[Name-A|As], Settled-As) :-
+    (   selectchk(Name, Settled0, Settled1)
+    ->  true
+    ;   Settled1 = Settled0
+    ),
+    (   A == noop,
+        O == planned
+    ->  Settled = [Name|Settled1]
+    ;   Settled = Settled1
+    ).
+
+newest_per_robot([], Acc, Acc).
+newest_per_robot([Id-A|T], Acc0, Acc) :-
+    (   selectchk(Id-_, Acc0, Acc1)
+    ->  true
+    ;   Acc1 = Acc0
+    ),
+    newest_per_robot(T, [Id-A|Acc1], Acc).
+
+%   Per robot its planner's statistics (cycles, plans found, actions,
+%   noops, replans, restarts, fixed points, cycle time p50/p99 in ms),
+%   and their totals under `total`.
+planners_status(Side, Status) :-
+    findall(Name-S-Ms,
+            ( current_planner(Side-Name),
+              planner_summary(Side-Name, S, Ms)
+            ),
+            Triples),
+    findall(Name-S, member(Name-S-_, Triples), Pairs),
+    findall(T, ( member(_-_-Ms, Triples), member(T, Ms) ), Times),
+    percentiles(Times, P50, P99),
+    foldl(add_counts, Pairs, _{cycles:0, plans:0, actions:0, noops:0,
+                               replans:0, restarts:0, fixed_points:0},
+          Total0),
+    dict_pairs(Status0, planners, Pairs),
+    Status = Status0.put(total,
+                         Total0.put(_{cycle_ms_p50:P50, cycle_ms_p99:P99})).
+
+planner_summary(Id, S, Ms) :-
+    planner_status(Id, P),
+    planner_cycle_times(Id, Ms),
+    percentiles(Ms, P50, P99),
+    Replans is P.replans + P.resets,
+    S = _{cycles:P.cycles, plans:P.new_plans, actions:P.actions,
+          noops:P.noops, replans:Replans, restarts:P.restarts,
+          fixed_points:P.fixed_points, cycle_ms_p50:P50, cycle_ms_p99:P99}.
+
+add_counts(_-S, T0, T) :-
+    dict_pairs(T0, Tag, Pairs0),
+    maplist(add_count(S), Pairs0, Pairs),
+    dict_pairs(T, Tag, Pairs).
+
+add_count(S, K-V0, K-V) :-
+    get_dict(K, S, N),
+    V is V0 + N.
+
+                 /*******************************
                  *          STATISTICS          *
                  *******************************/
 
@@ -586,7 +770,7 @@ final_statistics(State, Stats) :-
     S = State.stats,
     percentiles(S.latency_ms, LP50, LP99),
     (   State.deliberating == true
-    ->  deliberation_status(State.side, Planners)
+    ->  planners_status(State.side, Planners)
     ;   Planners = _{}
     ),
     Stats = _{side:State.side, strategy:State.strategy,

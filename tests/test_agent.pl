@@ -9,7 +9,9 @@
 :- use_module(cpop(domains/blocks), []).
 :- use_module(cpop(domains/grid), []).
 :- use_module(library(plunit)).
-:- use_module(library(lists), [member/2]).
+:- use_module(library(lists), [member/2, nth1/3, last/2]).
+:- use_module(library(readutil), [read_file_to_string/3]).
+:- use_module(cpop(continuouspop), [plan_goals/2]).
 
 two_on_table([on(a, table), on(b, table), clear(a), clear(b)]).
 a_on_b([on(a, b), on(b, table), clear(a)]).
@@ -150,6 +152,134 @@ test(start_twice, [ error(permission_error(create, planner, p)),
                   ]) :-
     planner_start(p, blocks, []),
     planner_start(p, blocks, []).
+
+%   A perception hook: the posted term carries the state and the goal.
+state_and_goal(p(State, Goal), _Given, State, [Goal]).
+
+%   A hook that tells the test which OS thread it runs in.
+report_tid(State, _Given, State, []) :-
+    thread_self(Me),
+    thread_property(Me, system_thread_id(Tid)),
+    thread_send_message(agent_test_tid, tid(Tid)).
+
+nice_of_task(Tid, Nice) :-
+    format(atom(File), '/proc/self/task/~w/stat', [Tid]),
+    read_file_to_string(File, Stat, []),
+    % the command name, in parentheses, may hold spaces: take what
+    % follows the last ")"
+    split_string(Stat, ")", "", Parts),
+    last(Parts, Rest),
+    split_string(Rest, " ", " ", Fields),
+    % fields from the state (3rd of stat) on: nice is the 19th
+    nth1(17, Fields, NiceS),
+    number_string(Nice, NiceS).
+
+test(hook_and_goal_replacement,
+     [ setup(message_queue_create(Q)),
+       cleanup(( planner_stop(h), message_queue_destroy(Q) ))
+     ]) :-
+    planner_start(h, blocks, [perception_hook(state_and_goal), answers(Q)]),
+    two_on_table(S0),
+    planner_post(h, 7, p(S0, on(a, b))),
+    planner_answers(Q, 7, [h], Answers1),
+    assertion(Answers1 == [h-answer(move(a, table, b), planned)]),
+    % the goal generator changes its mind before the move is done: the
+    % plan for on(a, b) is dropped for one for on(b, a)
+    planner_post(h, 8, p(S0, on(b, a))),
+    planner_answers(Q, 8, [h], Answers2),
+    assertion(Answers2 == [h-answer(move(b, table, a), planned)]),
+    planner_current_plan(h, Plan),
+    plan_goals(Plan, Goals),
+    assertion(Goals == [on(b, a)]),
+    planner_status(h, Status),
+    assertion(Status.resets == 1),
+    assertion(Status.cycles == 2).
+
+test(run_time_goal_is_kept_over_the_hooks,
+     [ setup(message_queue_create(Q)),
+       cleanup(( planner_stop(h), message_queue_destroy(Q) ))
+     ]) :-
+    planner_start(h, blocks, [perception_hook(state_and_goal), answers(Q)]),
+    two_on_table(S0),
+    planner_add_goals(h, [on(b, a)]),
+    planner_post(h, 1, p(S0, on(a, b))),
+    planner_answers(Q, 1, [h], [h-answer(A1, planned)]),
+    % the programmer's goal goes first; the hook's is not the plan's
+    assertion(A1 == move(b, table, a)),
+    planner_post(h, 2, p(S0, on(a, b))),
+    planner_answers(Q, 2, [h], [h-answer(A2, _)]),
+    assertion(A2 == move(b, table, a)),
+    planner_status(h, Status),
+    assertion(Status.resets == 0).
+
+test(shared_answers_queue,
+     [ setup(message_queue_create(Q)),
+       cleanup(( planner_stop(h1), planner_stop(h2), message_queue_destroy(Q) ))
+     ]) :-
+    planner_start(h1, blocks, [perception_hook(state_and_goal), answers(Q)]),
+    planner_start(h2, blocks, [perception_hook(state_and_goal), answers(Q)]),
+    two_on_table(S0),
+    planner_post(h1, 3, p(S0, on(a, b))),
+    planner_post(h2, 3, p(S0, on(b, a))),
+    planner_answers(Q, 3, [h1, h2], Answers),
+    msort(Answers, Sorted),
+    assertion(Sorted == [h1-answer(move(a, table, b), planned),
+                         h2-answer(move(b, table, a), planned)]),
+    % nothing is left behind for the next frame
+    assertion(\+ thread_get_message(Q, _, [timeout(0)])).
+
+test(answers_to_older_perceptions_are_dropped,
+     [ setup(message_queue_create(Q)),
+       cleanup(( planner_stop(h), message_queue_destroy(Q) ))
+     ]) :-
+    planner_start(h, blocks, [perception_hook(state_and_goal), answers(Q)]),
+    two_on_table(S0),
+    a_on_b(S1),
+    planner_post(h, 1, p(S0, on(a, b))),
+    planner_answers(Q, 1, [h], _),
+    planner_post(h, 2, p(S0, on(a, b))),
+    planner_post(h, 3, p(S1, on(a, b))),
+    planner_answers(Q, 3, [h], Answers),
+    assertion(Answers == [h-answer(noop, planned)]).
+
+test(planner_thread_nice, [ setup(message_queue_create(_, [alias(agent_test_tid)])),
+                            cleanup(( planner_stop(n),
+                                      message_queue_destroy(agent_test_tid)
+                                    ))
+                          ]) :-
+    planner_start(n, blocks, [perception_hook(report_tid), nice(7)]),
+    planner_step(n, [], A, [timeout(10)]),
+    assertion(A == noop),
+    thread_get_message(agent_test_tid, tid(Tid), [timeout(10)]),
+    nice_of_task(Tid, Nice),
+    assertion(Nice == 7),
+    % the calling thread keeps its own priority
+    thread_self(Me),
+    thread_property(Me, system_thread_id(MyTid)),
+    nice_of_task(MyTid, MyNice),
+    assertion(MyNice \== 7).
+
+test(bad_nice, [error(type_error(between(-20, 19), 40))]) :-
+    planner_start(n, blocks, [nice(40)]).
+
+test(killed_planner_recovers, [cleanup(planner_stop(p))]) :-
+    retractall(user:restart_logged(_)),
+    planner_start(p, blocks, [goals([on(a, b)])]),
+    planner_kill(p),
+    wait_restarts(p, 1),
+    assertion(user:restart_logged(p)),
+    two_on_table(S0),
+    planner_step(p, S0, A, [timeout(10)]),
+    assertion(A == move(a, table, b)).
+
+wait_restarts(Id, N) :-
+    between(1, 500, _),
+    planner_status(Id, S),
+    (   S.restarts >= N
+    ->  !
+    ;   sleep(0.01),
+        fail
+    ).
 
 test(agent_run_with_fallback) :-
     two_on_table(S0),

@@ -136,6 +136,63 @@ test(failed_repair_gives_noop_and_fresh_plan) :-
     remove_flaw(P1, 4, _, A2),
     assertion(A2 == noop).
 
+%   Two cycles on unreachable goals: the second repair gives back the
+%   plan it was given, so a third on the same beliefs is a fixed point.
+impossible_twice(S, Options, P2) :-
+    S = [on(a, table), on(b, table), clear(a), clear(b)],
+    continuouspop_init(blocks, [goals([on(a, b), on(b, a)]), max_nodes(200)|Options]),
+    empty_plan(P0),
+    continuouspop_cycle(S, ctx, P0, 4, P1, A1, O1, H1),
+    assertion(H1-A1-O1 == repaired-noop-replan),
+    continuouspop_cycle(S, ctx, P1, 4, P2, A2, O2, H2),
+    assertion(H2-A2-O2 == repaired-noop-replan),
+    assertion(P2 == P1).
+
+test(fixed_point_answers_as_the_full_cycle) :-
+    impossible_twice(S, [], P2),
+    continuouspop_cycle(S, ctx, P2, 4, P3, A3, O3, H3),
+    assertion(H3 == fixed_point),
+    % the full repair from the same plan and beliefs, run again
+    continuouspop_init(blocks, [max_nodes(200)]),
+    update_effects(S),
+    remove_flaw(P2, 4, Pf, Af, Of),
+    assertion(P3 == Pf),
+    assertion(A3-O3 == Af-Of),
+    assertion(P3 == plan([], [], [], [goal(on(a, b), finish), goal(on(b, a), finish)], [])).
+
+test(no_fixed_point_when_anything_differs) :-
+    impossible_twice(S, [], P2),
+    % another context (say another goal from a goal generator)
+    continuouspop_cycle(S, other, P2, 4, _, _, _, H1),
+    assertion(H1 == repaired),
+    % other beliefs
+    impossible_twice(S, [], P3),
+    S1 = [on(a, table), on(b, table), clear(a), clear(b), on(c, table), clear(c)],
+    continuouspop_cycle(S1, ctx, P3, 4, _, _, _, H2),
+    assertion(H2 == repaired),
+    % a goal given since: it joins the plan
+    impossible_twice(S, [], P4),
+    add_goals([on(c, a)]),
+    continuouspop_cycle(S, ctx, P4, 4, P5, _, _, H3),
+    assertion(H3 == repaired),
+    plan_goals(P5, Goals),
+    assertion(memberchk(on(c, a), Goals)),
+    % a time limit: the search depends on the machine, no short cut
+    impossible_twice(S, [time_limit(5)], P6),
+    continuouspop_cycle(S, ctx, P6, 4, _, _, _, H4),
+    assertion(H4 == repaired).
+
+test(a_cycle_that_acts_is_no_fixed_point) :-
+    S = [on(a, table), on(b, table), clear(a), clear(b)],
+    continuouspop_init(blocks, [goals([on(a, b)])]),
+    empty_plan(P0),
+    continuouspop_cycle(S, ctx, P0, 4, P1, A1, planned, repaired),
+    assertion(A1 == move(a, table, b)),
+    % the move has not happened yet: the same beliefs, the plan repaired again
+    continuouspop_cycle(S, ctx, P1, 4, _, A2, planned, H2),
+    assertion(H2 == repaired),
+    assertion(A2 == move(a, table, b)).
+
 test(replan_from_current_state) :-
     continuouspop_init(blocks, [goals([on(a, b)]), max_nodes(1)]),
     update_effects([on(a, table), on(b, table), clear(a), clear(b)]),

@@ -8,7 +8,7 @@
 :- encoding(utf8).
 :- use_module('../pl/match', [play_match/2]).
 :- use_module('../pl/team').
-:- use_module('../pl/deliberation', [deliberation_kill/2]).
+:- use_module('../pl/agent', [planner_kill/1]).
 :- use_module(library(process)).
 :- use_module(library(readutil)).
 :- use_module(library(socket)).
@@ -107,7 +107,7 @@ test(killed_planner_is_restarted_and_its_robot_plays,
      ]) :-
     team_start(blue, [endpoint(E), sync(true), exit_at_end(true)]),
     wait_commands(blue, 200),
-    deliberation_kill(blue, kula),
+    planner_kill(blue-kula),
     wait_commands(blue, 400),
     team_statistics(blue, S),
     assertion(S.planners.kula.restarts >= 1),
