@@ -27,17 +27,10 @@
 :- use_module(library(apply), [maplist/2, maplist/3]).
 :- use_module(library(lists), [member/2, nth0/3, selectchk/3]).
 
-:- multifile user:file_search_path/2.
-:- dynamic user:file_search_path/2.
-
+%   thread_nice/1 and set_thread_nice/1, from c/cpop_sched.c.
 :- prolog_load_context(directory, Dir),
-   atom_concat(Dir, '/../build/lib', Lib),
-   (   user:file_search_path(cpop_lib, Lib)
-   ->  true
-   ;   assertz(user:file_search_path(cpop_lib, Lib))
-   ).
-
-:- use_foreign_library(cpop_lib(cpop_sched)).
+   atom_concat(Dir, '/../build/lib/cpop_sched', Sched),
+   use_foreign_library(Sched).
 
 /** <module> Agent threads: a controller and its continuous planners
 
@@ -177,15 +170,19 @@ planner_start(Id, Domain, M:Options0) :-
     (   Ready == true
     ->  assertz(planner_record(Id, Thread, Mailbox, AQ, Own))
     ;   thread_join(Thread, _),
-        message_queue_destroy(Mailbox),
-        (   Own == true
-        ->  message_queue_destroy(AQ)
-        ;   true
-        ),
-        retractall(planner_stats(Id, _)),
-        retractall(planner_seq(Id, _)),
+        free_planner(Id, Mailbox, AQ, Own),
         throw(Ready)
     ).
+
+free_planner(Id, Mailbox, AQ, Own) :-
+    message_queue_destroy(Mailbox),
+    (   Own == true
+    ->  message_queue_destroy(AQ)
+    ;   true
+    ),
+    retractall(planner_stats(Id, _)),
+    retractall(planner_cycle(Id, _)),
+    retractall(planner_seq(Id, _)).
 
 qualify_options([], _, []).
 qualify_options([O|Os], M, [Q|Qs]) :-
@@ -436,14 +433,7 @@ planner_stop(Id) :-
     thread_send_message(Mailbox, stop),
     thread_join(Thread, _),
     retractall(planner_record(Id, _, _, _, _)),
-    message_queue_destroy(Mailbox),
-    (   Own == true
-    ->  message_queue_destroy(AQ)
-    ;   true
-    ),
-    retractall(planner_stats(Id, _)),
-    retractall(planner_cycle(Id, _)),
-    retractall(planner_seq(Id, _)).
+    free_planner(Id, Mailbox, AQ, Own).
 planner_stop(Id) :-
     existence_error(planner, Id).
 

@@ -273,10 +273,12 @@ run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
     empty_memory(Memory),
     get_time(Now),
     empty_stats(Stats0),
+    retractall(latency_sample(_)),
+    statistics(garbage_collection, [GC0, _, GCMs0|_]),
     State0 = ctl{side:Side, strategy:Strategy, name:Name, socket:Socket,
                  options:Options, sync:Sync, players:[],
                  memory:Memory, chaser:none, intentions:[],
-                 posted:[], settled:[],
+                 posted:[], settled:[], gc0:GC0-GCMs0,
                  deliberating:false, last_msg:Now, last_hello:0.0,
                  stats:Stats0},
     setup_call_cleanup(
@@ -442,20 +444,29 @@ frame(Frame, State0, State) :-
     (   nonvar(E)
     ->  skip(State0, E, State)
     ;   World = World0,
-        world_beliefs(World, State0.memory, Beliefs, Memory),
-        State1 = State0.put(memory, Memory),
+        frame_beliefs(World, Beliefs, State0, State1),
         safe_decide(World, Beliefs, State1, State2, Wheels),
         zmq_send_json(State2.socket,
                       _{type:"command", seq:World.seq, wheels:Wheels}),
         get_time(T1),
         LatencyMs is (T1 - T0)*1000,
-        add_sample(latency_ms, LatencyMs, State2, State3),
-        add_stat(commands, State3, State4),
+        assertz(latency_sample(LatencyMs)),
+        add_stat(commands, State2, State4),
         (   World.mode == 'end',
             option(exit_at_end(true), State4.options, true)
         ->  State = State4.put(done, true)
         ;   State = State4
         )
+    ).
+
+%   The beliefs are the planners' and goalgen's: a reactive team, which
+%   plays on the world alone, does without them.
+frame_beliefs(World, Beliefs, State0, State) :-
+    (   State0.strategy == deliberative
+    ->  world_beliefs(World, State0.memory, Beliefs, Memory),
+        State = State0.put(memory, Memory)
+    ;   Beliefs = [],
+        State = State0
     ).
 
 %   Whatever goes wrong deciding, the frame is answered: a fault in the
@@ -750,8 +761,13 @@ add_count(S, K-V0, K-V) :-
                  *          STATISTICS          *
                  *******************************/
 
+%   Frame-to-command latencies, one fact a frame in the controller's
+%   thread: kept off the stacks, a match's worth of samples costs the
+%   garbage collector nothing.
+:- thread_local latency_sample/1.       % Milliseconds
+
 empty_stats(stats{frames_skipped:0, commands:0, hellos:0, errors:0,
-                  actions:0, holds:0, fallbacks:0, latency_ms:[]}).
+                  actions:0, holds:0, fallbacks:0}).
 
 add_stat(Key0, State0, State) :-
     (   Key0 == skipped
@@ -762,13 +778,14 @@ add_stat(Key0, State0, State) :-
     V is S0.Key + 1,
     State = State0.put(stats, S0.put(Key, V)).
 
-add_sample(Key, V, State0, State) :-
-    S0 = State0.stats,
-    State = State0.put(stats, S0.put(Key, [V|S0.Key])).
-
 final_statistics(State, Stats) :-
     S = State.stats,
-    percentiles(S.latency_ms, LP50, LP99),
+    findall(Ms, latency_sample(Ms), Latencies),
+    percentiles(Latencies, LP50, LP99),
+    statistics(garbage_collection, [GC1, _, GCMs1|_]),
+    State.gc0 = GC0-GCMs0,
+    GCs is GC1 - GC0,
+    GCMs is GCMs1 - GCMs0,
     (   State.deliberating == true
     ->  planners_status(State.side, Planners)
     ;   Planners = _{}
@@ -779,6 +796,7 @@ final_statistics(State, Stats) :-
               actions_executed:S.actions, holds:S.holds,
               fallbacks:S.fallbacks,
               latency_ms_p50:LP50, latency_ms_p99:LP99,
+              controller_gc:_{count:GCs, ms:GCMs},
               planners:Planners}.
 
 

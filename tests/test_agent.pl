@@ -262,6 +262,13 @@ test(planner_thread_nice, [ setup(message_queue_create(_, [alias(agent_test_tid)
 test(bad_nice, [error(type_error(between(-20, 19), 40))]) :-
     planner_start(n, blocks, [nice(40)]).
 
+test(bad_option_raises_at_start, [error(type_error(list, oops))]) :-
+    planner_start(p, blocks, [goals(oops)]).
+
+test(bad_option_leaves_no_planner) :-
+    catch(planner_start(p, blocks, [goals(oops)]), _, true),
+    assertion(\+ current_planner(p)).
+
 test(killed_planner_recovers, [cleanup(planner_stop(p))]) :-
     retractall(user:restart_logged(_)),
     planner_start(p, blocks, [goals([on(a, b)])]),
