@@ -6,6 +6,7 @@
             planner_wait_action/3,      % +Id, +TimeoutSeconds, -Action
             planner_step/4,             % +Id, +Perception, -Action, +Options
             planner_answers/4,          % +Queue, +Seq, +Ids, -Answers
+            planner_take_answers/2,     % +Queue, -Answers
             planner_add_goals/2,        % +Id, +Goals
             planner_current_plan/2,     % +Id, -Plan
             planner_status/2,           % +Id, -Status
@@ -242,10 +243,18 @@ post_perception(Id, Perception, Seq) :-
 %   A queue of one for perceptions: drop the pending one, then send;
 %   goals and requests in the mailbox stay.
 replace_perception(Q, Message) :-
-    (   thread_get_message(Q, perception(_, _), [timeout(0)])
+    (   take_message(Q, perception(_, _))
     ->  replace_perception(Q, Message)
     ;   thread_send_message(Q, Message)
     ).
+
+%   Take a message matching Pattern if one is queued, never blocking.
+%   thread_get_message/3 with timeout(0) goes through a timed wait (some
+%   10 µs, and a chance for the scheduler to give the core away, on
+%   every frame); a peek does not, so it is tried first.
+take_message(Q, Pattern) :-
+    thread_peek_message(Q, Pattern),
+    thread_get_message(Q, Pattern, [timeout(0)]).
 
 %!  planner_take_action(+Id, -Action) is semidet.
 %
@@ -274,11 +283,15 @@ must_be_seconds(S) :-
     ).
 
 newest_action(AQ, Id, Timeout, Action) :-
-    thread_get_message(AQ, answer(Id, _, A0, _), [timeout(Timeout)]),
+    (   take_message(AQ, answer(Id, _, A0, _))
+    ->  true
+    ;   Timeout > 0,
+        thread_get_message(AQ, answer(Id, _, A0, _), [timeout(Timeout)])
+    ),
     newer_action(AQ, Id, A0, Action).
 
 newer_action(AQ, Id, A0, Action) :-
-    (   thread_get_message(AQ, answer(Id, _, A1, _), [timeout(0)])
+    (   take_message(AQ, answer(Id, _, A1, _))
     ->  newer_action(AQ, Id, A1, Action)
     ;   Action = A0
     ).
@@ -331,6 +344,25 @@ planner_answers(Q, Seq, Ids, Answers) :-
         ;   planner_answers(Q, Seq, Ids, Answers)
         )
     ;   Answers = []
+    ).
+
+%!  planner_take_answers(+Queue, -Answers) is det.
+%
+%   The asynchronous counterpart of planner_answers/4: Answers is the
+%   newest answer of each planner on the shared Queue, Id-answer(Action,
+%   Outcome), taken without waiting ([] when there is none).
+
+planner_take_answers(Q, Answers) :-
+    take_answers(Q, [], Answers).
+
+take_answers(Q, Acc0, Answers) :-
+    (   take_message(Q, answer(Id, _, A, O))
+    ->  (   selectchk(Id-_, Acc0, Acc1)
+        ->  true
+        ;   Acc1 = Acc0
+        ),
+        take_answers(Q, [Id-answer(A, O)|Acc1], Answers)
+    ;   Answers = Acc0
     ).
 
 %!  planner_add_goals(+Id, +Goals) is det.

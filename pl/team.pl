@@ -29,7 +29,7 @@
 :- use_module(representation, [intention_achieved/2]).
 :- use_module(representation, [situation_waypoints/4, set_waypoints/2]).
 :- use_module(agent, [planner_start/3, planner_post/3, planner_answers/4,
-                      planner_add_goals/2, planner_current_plan/2,
+                      planner_take_answers/2, planner_add_goals/2, planner_current_plan/2,
                       planner_status/2, planner_cycle_times/2, planner_stop/1,
                       current_planner/1, percentiles/3]).
 
@@ -693,10 +693,7 @@ planners_actions(Seq, Posted, State0, State, Actions) :-
     (   State0.sync == true
     ->  findall(Side-Name, member(Name, Posted), Ids),
         planner_answers(Q, Seq, Ids, Answers)
-    ;   findall(Id-answer(A, O),
-                thread_get_message(Q, answer(Id, _, A, O), [timeout(0)]),
-                All),
-        newest_per_robot(All, [], Answers)
+    ;   planner_take_answers(Q, Answers)
     ),
     foldl(note_settled, Answers, State0.settled-Actions, Settled-[]),
     State = State0.put(settled, Settled).
@@ -711,14 +708,6 @@ note_settled(_-Name-answer(A, O), Settled0-[Name-A|As], Settled-As) :-
     ->  Settled = [Name|Settled1]
     ;   Settled = Settled1
     ).
-
-newest_per_robot([], Acc, Acc).
-newest_per_robot([Id-A|T], Acc0, Acc) :-
-    (   selectchk(Id-_, Acc0, Acc1)
-    ->  true
-    ;   Acc1 = Acc0
-    ),
-    newest_per_robot(T, [Id-A|Acc1], Acc).
 
 %   Per robot its planner's statistics (cycles, plans found, actions,
 %   noops, replans, restarts, fixed points, cycle time p50/p99 in ms),

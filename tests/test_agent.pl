@@ -228,6 +228,38 @@ test(shared_answers_queue,
     % nothing is left behind for the next frame
     assertion(\+ thread_get_message(Q, _, [timeout(0)])).
 
+test(take_answers_without_waiting,
+     [ setup(message_queue_create(Q)),
+       cleanup(( planner_stop(h1), planner_stop(h2), message_queue_destroy(Q) ))
+     ]) :-
+    planner_start(h1, blocks, [perception_hook(state_and_goal), answers(Q)]),
+    planner_start(h2, blocks, [perception_hook(state_and_goal), answers(Q)]),
+    assertion(planner_take_answers(Q, [])),
+    two_on_table(S0),
+    a_on_b(S1),
+    planner_post(h1, 1, p(S0, on(a, b))),
+    planner_answers(Q, 1, [h1], _),
+    % two answers of h2 queued: only the newest is taken
+    planner_post(h2, 1, p(S0, on(a, b))),
+    queue_size_at_least(Q, 1),
+    planner_post(h2, 2, p(S1, on(a, b))),
+    queue_size_at_least(Q, 2),
+    planner_post(h1, 2, p(S1, on(a, b))),
+    queue_size_at_least(Q, 3),
+    planner_take_answers(Q, Answers),
+    msort(Answers, Sorted),
+    assertion(Sorted == [h1-answer(noop, planned), h2-answer(noop, planned)]),
+    assertion(planner_take_answers(Q, [])).
+
+queue_size_at_least(Q, N) :-
+    between(1, 1000, _),
+    message_queue_property(Q, size(S)),
+    (   S >= N
+    ->  !
+    ;   sleep(0.01),
+        fail
+    ).
+
 test(answers_to_older_perceptions_are_dropped,
      [ setup(message_queue_create(Q)),
        cleanup(( planner_stop(h), message_queue_destroy(Q) ))
