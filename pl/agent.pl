@@ -15,6 +15,8 @@
             planner_stop/1,             % +Id
             current_planner/1,          % ?Id
             percentiles/3,              % +Samples, -P50, -P99
+            thread_nice/1,              % -Nice
+            set_thread_nice/1,          % +Nice
             agent_run/1                 % +Options
           ]).
 :- use_module(continuouspop,
@@ -28,7 +30,15 @@
 :- use_module(library(apply), [maplist/2, maplist/3]).
 :- use_module(library(lists), [member/2, nth0/3, selectchk/3]).
 
-%   thread_nice/1 and set_thread_nice/1, from c/cpop_sched.c.
+%!  thread_nice(-Nice) is det.
+%!  set_thread_nice(+Nice) is det.
+%
+%   The OS nice value (-20..19) of the calling thread alone, from
+%   c/cpop_sched.c (setpriority/2 on the thread's tid).  Raising it is
+%   always allowed; lowering it needs the privilege (CAP_SYS_NICE).
+%
+%   @error system_error(setpriority, Message) when the system refuses.
+%   @error domain_error(nice_value, Nice) out of -20..19.
 :- prolog_load_context(directory, Dir),
    atom_concat(Dir, '/../build/lib/cpop_sched', Sched),
    use_foreign_library(Sched).

@@ -86,7 +86,8 @@ usage_error(Fmt, Args) :-
 %!  team_main(+Argv) is det.
 %
 %   `bin/cpop team --side blue|yellow [--strategy deliberative|reactive]
-%   [--endpoint E] [--name N] [--sync] [--max-nodes N] [--stats FILE]`.
+%   [--endpoint E] [--name N] [--sync] [--max-nodes N]
+%   [--controller-nice N] [--stats FILE]`.
 
 team_main(Argv) :-
     (   memberchk('--help', Argv)
@@ -112,6 +113,8 @@ match ends.~n~n\c
   --sync            synchronous: each command waits for every planner's answer~n\c
                     to that frame (for lockstep; budgets in search nodes)~n\c
   --max-nodes N     the planners' search budget per repair (default 400)~n\c
+  --controller-nice N  the controller thread's OS nice value (negative:~n\c
+                    ahead of other processes; needs CAP_SYS_NICE)~n\c
   --stats FILE      write the team's statistics as JSON at the end~n", []).
 
 team_options(Flags, Options) :-
@@ -127,6 +130,7 @@ team_option(name(N), name(N)).
 team_option(sync(B), sync(B)).
 team_option(max_nodes(N), max_nodes(N)).
 team_option(stats(F), stats_file(F)).
+team_option(controller_nice(N), controller_nice(N)).
 
 %   --flag value pairs and --switch flags, checked per command.
 parse_flags([], _, []).
@@ -154,6 +158,7 @@ flag_kind(team, name, atom).
 flag_kind(team, sync, switch).
 flag_kind(team, max_nodes, integer).
 flag_kind(team, stats, atom).
+flag_kind(team, controller_nice, integer).
 flag_kind(match, blue, oneof([deliberative, reactive, idle, chase])).
 flag_kind(match, yellow, oneof([deliberative, reactive, idle, chase])).
 flag_kind(match, seed, integer).
@@ -165,6 +170,7 @@ flag_kind(match, record, atom).
 flag_kind(match, result, atom).
 flag_kind(match, league, oneof([middle, small])).
 flag_kind(match, max_nodes, integer).
+flag_kind(match, controller_nice, integer).
 flag_kind(match, quiet, switch).
 
 flag_value(atom, _, V, V).
@@ -217,6 +223,7 @@ replay and result paths, and each team's statistics.~n~n\c
   --result FILE     the result file (default out/result-SEED.json)~n\c
   --league L        middle (5 v 5, default) or small (3 v 3)~n\c
   --max-nodes N     the planners' search budget per repair~n\c
+  --controller-nice N  the Prolog teams' controller threads' nice value~n\c
   --quiet           print only the score line~n", []).
 
 %!  play_match(+Options, -Result) is det.
@@ -385,8 +392,13 @@ start_team(Ctx, Endpoint, Side-Strategy, team(Side, Pid, StatsFile)) :-
     ),
     (   option(max_nodes(N), Ctx.options)
     ->  format(atom(NA), '~w', [N]),
-        append(Args1, ['--max-nodes', NA], Args)
-    ;   Args = Args1
+        append(Args1, ['--max-nodes', NA], Args2)
+    ;   Args2 = Args1
+    ),
+    (   option(controller_nice(CN), Ctx.options)
+    ->  format(atom(CNA), '~w', [CN]),
+        append(Args2, ['--controller-nice', CNA], Args)
+    ;   Args = Args2
     ),
     process_create(path(swipl), ['-O', '-g', 'match:main', '-t', 'halt(1)'|Args],
                    [process(Pid)]),

@@ -31,7 +31,8 @@
 :- use_module(agent, [planner_start/3, planner_post/3, planner_answers/4,
                       planner_take_answers/2, planner_add_goals/2, planner_current_plan/2,
                       planner_status/2, planner_cycle_times/2, planner_stop/1,
-                      current_planner/1, percentiles/3]).
+                      current_planner/1, percentiles/3,
+                      thread_nice/1, set_thread_nice/1]).
 
 /** <module> The soccer team process
 
@@ -96,10 +97,16 @@ work while the match runs.
 %       own priority, then never waits for a core its planners hold;
 %       unchanged when synchronous, where the controller waits for
 %       them anyway);
+%     - controller_nice(+N): the controller thread's OS nice value
+%       (default unchanged). A negative N puts the controller ahead of
+%       the other processes of the machine, as a real-time control loop
+%       is; it needs the privilege (CAP_SYS_NICE), and without it a
+%       warning says so and the team plays on at its own priority;
 %     - exit_at_end(+Bool): stop when the match ends (default false
 %       here, true for team_run/2).
 %
 %   @error permission_error(start, team, Side) when Side already runs.
+%   @error type_error(between(-20, 19), N) for a nice value out of range.
 %   @error domain_error(side, Side), domain_error(strategy, S).
 
 team_start(Side, Options) :-
@@ -130,7 +137,12 @@ check_options(Side, Options) :-
     (   memberchk(S, [deliberative, reactive])
     ->  true
     ;   domain_error(strategy, S)
-    ).
+    ),
+    forall(( member(O, Options),
+             O =.. [Key, N],
+             memberchk(Key, [planner_nice, controller_nice])
+           ),
+           must_be(between(-20, 19), N)).
 
 team_main(Side, Options) :-
     catch(team_run(Side, Options), E,
@@ -270,6 +282,11 @@ close_team_socket(Ctx, Socket) :-
 
 run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
     option(sync(Sync), Options, false),
+    (   option(controller_nice(Nice), Options)
+    ->  catch(set_thread_nice(Nice), E,
+              print_message(warning, E))
+    ;   true
+    ),
     empty_memory(Memory),
     get_time(Now),
     empty_stats(Stats0),
@@ -775,6 +792,7 @@ final_statistics(State, Stats) :-
     State.gc0 = GC0-GCMs0,
     GCs is GC1 - GC0,
     GCMs is GCMs1 - GCMs0,
+    thread_nice(Nice),
     (   State.deliberating == true
     ->  planners_status(State.side, Planners)
     ;   Planners = _{}
@@ -786,6 +804,7 @@ final_statistics(State, Stats) :-
               fallbacks:S.fallbacks,
               latency_ms_p50:LP50, latency_ms_p99:LP99,
               controller_gc:_{count:GCs, ms:GCMs},
+              controller_nice:Nice,
               planners:Planners}.
 
 

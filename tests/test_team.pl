@@ -125,14 +125,20 @@ test(reconnects_after_simulator_restart,
        cleanup(( team_stop(blue), stop_sim(Sim1),
                  ( var(Sim2) -> true ; stop_sim(Sim2) ) ))
      ]) :-
-    team_start(blue, [endpoint(E), strategy(reactive), sync(true)]),
+    team_start(blue, [endpoint(E), strategy(reactive), sync(true),
+                      controller_nice(3)]),
     wait_commands(blue, 50),
+    team_statistics(blue, S),
+    assertion(S.controller_nice == 3),
     stop_sim(Sim1),
     start_sim(Port, none, 2, Result2, Sim2, _),
     wait_sim(Sim2),
     read_json(Result2, R),
     assertion(R.teams.blue.joins >= 1),
     assertion(R.teams.blue.commands >= R.frames - 1).
+
+test(nice_out_of_range, [error(type_error(between(-20, 19), 30))]) :-
+    team_start(blue, [planner_nice(30)]).
 
 %   Wait until the running team has answered N frames.
 wait_commands(Side, N) :-
