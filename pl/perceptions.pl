@@ -238,6 +238,7 @@ world_beliefs(World, memory(Cells0, Carriers0), Beliefs,
             Objects0),
     Objects = [ball-(BX-BY)|Objects0],
     maplist(sticky_cell(Cells0), Objects, Cells),
+    control_sizes(Sizes),
     findall(carrying(Name, ball),
             ( member(Robot, World.mates),
               Robot = robot(Name, _, _, _, _, _, _, _),
@@ -245,7 +246,7 @@ world_beliefs(World, memory(Cells0, Carriers0), Beliefs,
               ->  Slack = 0.02
               ;   Slack = 0.0
               ),
-              ball_controlled_by(World, Robot, Slack)
+              ball_at_front(Sizes, World.ball, Robot, Slack)
             ),
             Carrying0),
     closest_carrier(World, Carrying0, Carrying),
@@ -288,10 +289,17 @@ sticky_cell(Cells0, Obj-(X-Y), Obj-Cell) :-
 %   The ball sits at Robot's front face, within control distance (a few
 %   centimetres, widened by Slack metres).
 
-ball_controlled_by(World, robot(_, _, X, Y, Th, _, _, _), Slack) :-
-    World.ball = ball(BX, BY, _, _),
+ball_controlled_by(World, Robot, Slack) :-
+    control_sizes(Sizes),
+    ball_at_front(Sizes, World.ball, Robot, Slack).
+
+%   The robot's size and the ball's radius, looked up once a frame.
+control_sizes(sizes(Size, BR)) :-
     geom(robot_size_m, 0.075, Size),
-    geom(ball_radius_m, 0.02135, BR),
+    geom(ball_radius_m, 0.02135, BR).
+
+ball_at_front(sizes(Size, BR), ball(BX, BY, _, _),
+              robot(_, _, X, Y, Th, _, _, _), Slack) :-
     DX is BX - X,
     DY is BY - Y,
     Fwd is DX*cos(Th) + DY*sin(Th),
