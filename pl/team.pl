@@ -66,7 +66,11 @@ so the same seed gives the same match.
 
 A simulator that goes silent is greeted again with `hello` every 0.6 s,
 so a restarted simulator gets the team back within a second; ZeroMQ
-reconnects the socket by itself.
+reconnects the socket by itself. The simulator answers a hello with the
+current frame again; a frame with the sequence number just answered
+gets the same command again, not a second decision (which would step
+the planners and intentions twice and make a lockstep match depend on
+the machine's load).
 
 team_run/2 runs a team in the calling thread until the match ends
 (`bin/cpop team`); team_start/2 runs it in the background, for the top
@@ -295,7 +299,7 @@ run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
     State0 = ctl{side:Side, strategy:Strategy, name:Name, socket:Socket,
                  options:Options, sync:Sync, players:[],
                  memory:Memory, chaser:none, intentions:[],
-                 posted:[], settled:[], gc0:GC0-GCMs0,
+                 posted:[], settled:[], gc0:GC0-GCMs0, last_answer:none,
                  deliberating:false, last_msg:Now, last_hello:0.0,
                  stats:Stats0},
     setup_call_cleanup(
@@ -460,6 +464,14 @@ frame(Frame, State0, State) :-
     catch(frame_world(Frame, State0.side, World0), E, true),
     (   nonvar(E)
     ->  skip(State0, E, State)
+    ;   State0.last_answer = Seq-Wheels0,
+        World0.seq =:= Seq
+    ->  % the same frame again (the simulator re-sends it to a team that
+        % said hello again): the same answer, not a second decision,
+        % which would step the planners and intentions twice
+        zmq_send_json(State0.socket,
+                      _{type:"command", seq:Seq, wheels:Wheels0}),
+        add_stat(repeated_frames, State0, State)
     ;   World = World0,
         frame_beliefs(World, Beliefs, State0, State1),
         safe_decide(World, Beliefs, State1, State2, Wheels),
@@ -468,7 +480,8 @@ frame(Frame, State0, State) :-
         get_time(T1),
         LatencyMs is (T1 - T0)*1000,
         assertz(latency_sample(LatencyMs)),
-        add_stat(commands, State2, State4),
+        add_stat(commands, State2, State3),
+        State4 = State3.put(last_answer, World.seq-Wheels),
         (   World.mode == 'end',
             option(exit_at_end(true), State4.options, true)
         ->  State = State4.put(done, true)
@@ -773,7 +786,7 @@ add_count(S, K-V0, K-V) :-
 :- thread_local latency_sample/1.       % Milliseconds
 
 empty_stats(stats{frames_skipped:0, commands:0, hellos:0, errors:0,
-                  actions:0, holds:0, fallbacks:0}).
+                  actions:0, holds:0, fallbacks:0, repeated_frames:0}).
 
 add_stat(Key0, State0, State) :-
     (   Key0 == skipped
@@ -800,6 +813,7 @@ final_statistics(State, Stats) :-
     Stats = _{side:State.side, strategy:State.strategy,
               commands:S.commands, frames_skipped:S.frames_skipped,
               hellos:S.hellos, errors:S.errors,
+              repeated_frames:S.repeated_frames,
               actions_executed:S.actions, holds:S.holds,
               fallbacks:S.fallbacks,
               latency_ms_p50:LP50, latency_ms_p99:LP99,

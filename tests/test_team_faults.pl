@@ -1,7 +1,7 @@
 /*  The team's controller against a hand-driven simulator (a real ZeroMQ
     ROUTER on a free port of 127.0.0.1): a frame with a missing field, a
     NaN and a message that is not JSON are skipped and counted, and the
-    next good frame is answered.
+    next good frame is answered; a frame sent again gets the same answer.
 */
 :- encoding(utf8).
 :- use_module('../pl/team').
@@ -59,5 +59,63 @@ test(bad_frames_are_skipped_and_the_next_answered,
     team_statistics(blue, St),
     assertion(St.frames_skipped =:= 3),
     assertion(St.commands =:= 1).
+
+%   A hand-driven lockstep simulator for a deliberative team of two (a
+%   goalkeeper and one planner), synchronous.
+test(a_frame_sent_again_gets_the_same_answer,
+     [ setup(( zmq_context(C), zmq_socket(C, router, S),
+               zmq_bind(S, 'tcp://127.0.0.1:*', E) )),
+       cleanup(( team_stop(blue), zmq_close(S), zmq_context_close(C) ))
+     ]) :-
+    team_start(blue, [endpoint(E), sync(true)]),
+    zmq_recv_multipart(S, [Id, _Hello], 5000),
+    json_compact_string(_{type:"welcome", side:"blue", mode:"lockstep",
+                          field:_{length_m:2.2, width_m:1.8,
+                                  robots_per_team:2}}, W),
+    send(S, Id, W),
+    two_robots(1, 0.5, F1),
+    json_compact_string(F1, T1),
+    send(S, Id, T1),
+    recv_command(S, Id, Cmd1),
+    team_statistics(blue, St1),
+    % the simulator sends frame 1 again (as after a renewed hello)
+    send(S, Id, T1),
+    recv_command(S, Id, Cmd1Again),
+    assertion(Cmd1Again == Cmd1),
+    team_statistics(blue, St2),
+    assertion(St2.repeated_frames =:= 1),
+    assertion(St2.commands =:= St1.commands),
+    assertion(St2.planners.total.cycles =:= St1.planners.total.cycles),
+    % the next frame is decided as usual
+    two_robots(2, 0.6, F2),
+    json_compact_string(F2, T2),
+    send(S, Id, T2),
+    recv_command(S, Id, Cmd2Text),
+    atom_json_dict(Cmd2Text, Cmd2, []),
+    assertion(Cmd2.seq == 2),
+    team_statistics(blue, St3),
+    assertion(St3.commands =:= St1.commands + 1).
+
+%   The next command; a hello the team sends when this test is slow
+%   (0.6 s of silence) is passed over.
+recv_command(S, Id, Text) :-
+    zmq_recv_multipart(S, [Id, Text0], 5000),
+    atom_json_dict(Text0, Msg, []),
+    (   Msg.type == "hello"
+    ->  recv_command(S, Id, Text)
+    ;   Text = Text0
+    ).
+
+two_robots(Seq, T, F) :-
+    F = _{type:"frame", seq:Seq, t:T, half:1, play_mode:"play",
+          kickoff_team:null, score:_{blue:0, yellow:0},
+          ball:_{x:0.3, y:0.2, vx:0.0, vy:0.0},
+          robots:[_{team:"blue", id:0, x: -1.0, y:0.0, theta:0.0,
+                    vx:0.0, vy:0.0, omega:0.0},
+                  _{team:"blue", id:1, x: -0.5, y:0.1, theta:0.0,
+                    vx:0.0, vy:0.0, omega:0.0},
+                  _{team:"yellow", id:0, x:1.0, y:0.0, theta:3.14,
+                    vx:0.0, vy:0.0, omega:0.0}],
+          events:[]}.
 
 :- end_tests(team_faults).
