@@ -734,3 +734,6 @@ controller_loop(Id, Perceive, Execute, Fallback, Cycle, MaxCycles, N) :-
 prolog:message(cpop_planner_restarted(Id, E)) -->
     [ 'cpop planner ~p failed and is restarted: '-[Id] ],
     prolog:translate_message(E).
+
+prolog:message(killed_by_request) -->
+    [ 'made to fail on request (planner_kill/1)' ].

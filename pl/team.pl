@@ -216,14 +216,17 @@ team_status(Side) :-
 %   Give Robot's planner Goal (a fluent of the soccer domain, e.g.
 %   waiting_at(kula, cell(10, 12))), kept before goalgen's desires until
 %   achieved: the paper's future work, goals given by the programmer
-%   while the agent runs.
+%   while the agent runs. The planner is posted the next frame, whether
+%   or not its perception has changed.
 %
 %   @error existence_error(planner, Robot) when no running team has a
 %   planner for Robot.
 
 add_goal(Robot, Goal) :-
     robot_team(Robot, Side),
-    planner_add_goals(Side-Robot, [Goal]).
+    planner_add_goals(Side-Robot, [Goal]),
+    controller(Side, Id),
+    thread_send_message(Id, control(repost(Robot))).
 
 %!  current_plan(+Robot, -Plan) is det.
 %
@@ -346,6 +349,8 @@ controller_loop(State0, State) :-
     ).
 
 control(stop, State0, State0.put(done, true)).
+control(repost(Robot), State0, State) :-
+    repost(Robot, State0, State).
 control(statistics(From), State, State) :-
     final_statistics(State, Stats),
     thread_send_message(From, team_statistics(State.side, Stats)).
@@ -665,7 +670,8 @@ robot_perception(percept(Own, Goal), Given, Own, Desired) :-
 %   Busy) is still executing the intention it gave, or whose goal holds
 %   (settled), is not posted: at the grain of cells nothing has happened
 %   for it to plan about. Posted are the names posted.
-planners_post(Seq, Beliefs, Desires, Busy, Posted, State0, State) :-
+planners_post(Seq, Beliefs, Desires, Busy, Posted, State00, State) :-
+    reposts(State00, State0),
     Side = State0.side,
     findall(Name, current_planner(Side-Name), Names),
     foldl(post_one(Side, Seq, Beliefs, Desires, Busy, State0.settled),
@@ -695,6 +701,23 @@ post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
         ),
         Last = [Name-(Own-Goal)|Last1],
         Posted = [Name|Posted0]
+    ).
+
+%   A goal was added (add_goal/2): post Robot's planner this frame even
+%   if its perception is the one it had. Asked for by a control message,
+%   taken here too so that a frame already read does not miss it.
+reposts(State0, State) :-
+    (   thread_peek_message(control(repost(Robot)))
+    ->  thread_get_message(control(repost(Robot))),
+        repost(Robot, State0, State1),
+        reposts(State1, State)
+    ;   State = State0
+    ).
+
+repost(Robot, State0, State) :-
+    (   selectchk(Robot-_, State0.posted, Posted)
+    ->  State = State0.put(posted, Posted)
+    ;   State = State0
     ).
 
 robot_beliefs(Name, Goal, Beliefs, Own) :-

@@ -1,7 +1,8 @@
 /*  The team's controller against a hand-driven simulator (a real ZeroMQ
     ROUTER on a free port of 127.0.0.1): a frame with a missing field, a
     NaN and a message that is not JSON are skipped and counted, and the
-    next good frame is answered; a frame sent again gets the same answer.
+    next good frame is answered; a frame sent again gets the same answer;
+    goals and plans from the top level.
 */
 :- encoding(utf8).
 :- use_module('../pl/team').
@@ -95,6 +96,37 @@ test(a_frame_sent_again_gets_the_same_answer,
     assertion(Cmd2.seq == 2),
     team_statistics(blue, St3),
     assertion(St3.commands =:= St1.commands + 1).
+
+test(goals_and_plans_from_the_top_level,
+     [ setup(( zmq_context(C), zmq_socket(C, router, S),
+               zmq_bind(S, 'tcp://127.0.0.1:*', E) )),
+       cleanup(( team_stop(blue), zmq_close(S), zmq_context_close(C) ))
+     ]) :-
+    team_start(blue, [endpoint(E), sync(true)]),
+    zmq_recv_multipart(S, [Id, _Hello], 5000),
+    json_compact_string(_{type:"welcome", side:"blue", mode:"lockstep",
+                          field:_{length_m:2.2, width_m:1.8,
+                                  robots_per_team:2}}, W),
+    send(S, Id, W),
+    two_robots(1, 0.5, F1),
+    json_compact_string(F1, T1),
+    send(S, Id, T1),
+    recv_command(S, Id, _),
+    current_plan(epu, Plan1),
+    assertion(Plan1 = plan(_, _, _, _, _)),
+    % the programmer's goal joins epu's plan at its next cycle
+    add_goal(epu, waiting_at(epu, cell(3, 3))),
+    two_robots(2, 0.6, F2),
+    json_compact_string(F2, T2),
+    send(S, Id, T2),
+    recv_command(S, Id, _),
+    current_plan(epu, plan(_, _, Links, Agenda, _)),
+    assertion(( memberchk(cl(_, waiting_at(epu, cell(3, 3)), finish), Links)
+              ; memberchk(goal(waiting_at(epu, cell(3, 3)), finish), Agenda)
+              )),
+    % the goalkeeper plays reactive: it has no planner
+    catch(add_goal('kiñe', waiting_at('kiñe', cell(1, 12))), Err, true),
+    assertion(Err = error(existence_error(planner, 'kiñe'), _)).
 
 %   The next command; a hello the team sends when this test is slow
 %   (0.6 s of silence) is passed over.
