@@ -68,16 +68,7 @@ test(a_frame_sent_again_gets_the_same_answer,
                zmq_bind(S, 'tcp://127.0.0.1:*', E) )),
        cleanup(( team_stop(blue), zmq_close(S), zmq_context_close(C) ))
      ]) :-
-    team_start(blue, [endpoint(E), sync(true)]),
-    zmq_recv_multipart(S, [Id, _Hello], 5000),
-    json_compact_string(_{type:"welcome", side:"blue", mode:"lockstep",
-                          field:_{length_m:2.2, width_m:1.8,
-                                  robots_per_team:2}}, W),
-    send(S, Id, W),
-    two_robots(1, 0.5, F1),
-    json_compact_string(F1, T1),
-    send(S, Id, T1),
-    recv_command(S, Id, Cmd1),
+    first_frame(S, E, Id, T1, Cmd1),
     team_statistics(blue, St1),
     % the simulator sends frame 1 again (as after a renewed hello)
     send(S, Id, T1),
@@ -88,10 +79,7 @@ test(a_frame_sent_again_gets_the_same_answer,
     assertion(St2.commands =:= St1.commands),
     assertion(St2.planners.total.cycles =:= St1.planners.total.cycles),
     % the next frame is decided as usual
-    two_robots(2, 0.6, F2),
-    json_compact_string(F2, T2),
-    send(S, Id, T2),
-    recv_command(S, Id, Cmd2Text),
+    next_frame(S, Id, 2, 0.6, Cmd2Text),
     atom_json_dict(Cmd2Text, Cmd2, []),
     assertion(Cmd2.seq == 2),
     team_statistics(blue, St3),
@@ -102,24 +90,12 @@ test(goals_and_plans_from_the_top_level,
                zmq_bind(S, 'tcp://127.0.0.1:*', E) )),
        cleanup(( team_stop(blue), zmq_close(S), zmq_context_close(C) ))
      ]) :-
-    team_start(blue, [endpoint(E), sync(true)]),
-    zmq_recv_multipart(S, [Id, _Hello], 5000),
-    json_compact_string(_{type:"welcome", side:"blue", mode:"lockstep",
-                          field:_{length_m:2.2, width_m:1.8,
-                                  robots_per_team:2}}, W),
-    send(S, Id, W),
-    two_robots(1, 0.5, F1),
-    json_compact_string(F1, T1),
-    send(S, Id, T1),
-    recv_command(S, Id, _),
+    first_frame(S, E, Id, _, _),
     current_plan(epu, Plan1),
     assertion(Plan1 = plan(_, _, _, _, _)),
     % the programmer's goal joins epu's plan at its next cycle
     add_goal(epu, waiting_at(epu, cell(3, 3))),
-    two_robots(2, 0.6, F2),
-    json_compact_string(F2, T2),
-    send(S, Id, T2),
-    recv_command(S, Id, _),
+    next_frame(S, Id, 2, 0.6, _),
     current_plan(epu, plan(_, _, Links, Agenda, _)),
     assertion(( memberchk(cl(_, waiting_at(epu, cell(3, 3)), finish), Links)
               ; memberchk(goal(waiting_at(epu, cell(3, 3)), finish), Agenda)
@@ -127,6 +103,27 @@ test(goals_and_plans_from_the_top_level,
     % the goalkeeper plays reactive: it has no planner
     catch(add_goal('kiñe', waiting_at('kiñe', cell(1, 12))), Err, true),
     assertion(Err = error(existence_error(planner, 'kiñe'), _)).
+
+%   Start a synchronous deliberative team on the ROUTER S, welcome it to
+%   a field of two robots a side, send frame 1 (Text1) and read its
+%   command.
+first_frame(S, E, Id, Text1, Cmd1) :-
+    team_start(blue, [endpoint(E), sync(true)]),
+    zmq_recv_multipart(S, [Id, _Hello], 5000),
+    json_compact_string(_{type:"welcome", side:"blue", mode:"lockstep",
+                          field:_{length_m:2.2, width_m:1.8,
+                                  robots_per_team:2}}, W),
+    send(S, Id, W),
+    next_frame(S, Id, 1, 0.5, Text1, Cmd1).
+
+next_frame(S, Id, Seq, T, Cmd) :-
+    next_frame(S, Id, Seq, T, _, Cmd).
+
+next_frame(S, Id, Seq, T, Text, Cmd) :-
+    two_robots(Seq, T, F),
+    json_compact_string(F, Text),
+    send(S, Id, Text),
+    recv_command(S, Id, Cmd).
 
 %   The next command; a hello the team sends when this test is slow
 %   (0.6 s of silence) is passed over.
