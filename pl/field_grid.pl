@@ -45,7 +45,11 @@ the middle league until field_grid_configure/1 is called.
 %   The original's cell: 2.20 m / 28 columns by 1.80 m / 23 rows.
 original_cell(2.2/28, 1.8/23).
 
-:- dynamic grid/1.
+:- dynamic grid_value/2.
+
+%   grid_value(Key, Value): one fact per key of the configured geometry,
+%   so that a lookup (hundreds a frame) copies one number out of the
+%   database, not the whole geometry dict.
 
 %!  field_grid_configure(+Field:dict) is det.
 %
@@ -77,9 +81,10 @@ field_grid_configure(Field) :-
     CH is W/Rows,
     put_dict(_{cols:Cols, rows:Rows, cell_w:CW, cell_h:CH,
                length:L, width:W}, Field, Grid),
+    dict_pairs(Grid, _, Pairs),
     with_mutex(field_grid,
-               (   retractall(grid(_)),
-                   assertz(grid(Grid))
+               (   retractall(grid_value(_, _)),
+                   forall(member(K-V, Pairs), assertz(grid_value(K, V)))
                )).
 
 %!  field_geometry(?Key, -Value) is nondet.
@@ -89,12 +94,10 @@ field_grid_configure(Field) :-
 %   `width`).
 
 field_geometry(Key, Value) :-
-    grid(G),
-    get_dict(Key, G, Value).
+    grid_value(Key, Value).
 
 geo(Key, Value) :-
-    grid(G),
-    get_dict(Key, G, Value),
+    grid_value(Key, Value),
     !.
 geo(Key, Value) :-
     default_value(Key, Value).
