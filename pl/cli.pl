@@ -25,13 +25,14 @@
 :- use_module(cpop(pddl), [pddl_load/5, pddl_state/4, pddl_goals/4, pddl_action_text/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
 :- use_module(library(readutil), [read_line_to_string/2]).
-:- use_module(library(lists), [member/2, append/3]).
+:- use_module(library(lists), [member/2, append/2, append/3]).
 :- use_module(library(apply), [maplist/2]).
 
 /** <module> The command line: `bin/cpop plan` and `bin/cpop agent`
 
     bin/cpop plan --domain blocks --state '[...]' --goal '[...]'
                   [--depth N] [--time-limit S] [--max-nodes N] [--dot FILE]
+                  [--weight W] [--heuristic add|addr] [--flaw-order lcfr|zlifo]
 
 prints the plan's steps, one per line, in an order that executes them.
 Exit status 0 with a plan, 1 with none (the message says whether the
@@ -49,13 +50,24 @@ read gets `noop` and a message on stderr; end of input ends the agent
 with status 0.
 
     bin/cpop plan DOMAIN.pddl PROBLEM.pddl [--depth N] [--time-limit S]
-                  [--output FILE] [--dot FILE]
+                  [--max-nodes N] [--output FILE] [--dot FILE]
+                  [--weight W] [--heuristic add|addr] [--flaw-order lcfr|zlifo]
     bin/cpop agent DOMAIN.pddl PROBLEM.pddl [--depth N]
 
 are the same on PDDL files (pl/pddl.pl): the plan is printed in the IPC
 format, `(action arg ...)`, and the agent's lines are PDDL atoms
 (docs/agent-protocol.md).  `plan` writes `; cost N, time T s` on stderr
 and, with --output, the plan to FILE instead of stdout.
+
+The search strategy of `plan` (pop.pl's options): `--weight W` (f = g +
+W*h, W >= 1), `--heuristic` (`add`, or `addr`: an open condition an
+existing step can supply costs nothing) and `--flaw-order` (`lcfr`, or
+`zlifo`: a forced flaw first, else the newest).  With none of the three,
+a Prolog domain is planned with pop.pl's defaults (A* with h_add and
+LCFR), and a PDDL task with a portfolio of two strategies taking turns:
+ZLIFO with ADDR, and LCFR with h_add (see bench/README.md, "PDDL
+planning", for why).  Giving any of the three plans with that one
+strategy.
 
 The command is built from four predicates that each domain source
 (Prolog modules, PDDL files) answers with clauses of its own:
@@ -111,13 +123,16 @@ message_to_codes(E, Codes) :-
 
 usage(Out) :-
     format(Out, "usage: bin/cpop plan --domain D --state '[...]' --goal '[...]' \c
-                 [--depth N] [--time-limit S] [--max-nodes N] [--dot FILE]~n\c
+                 [--depth N] [--time-limit S] [--max-nodes N] [--dot FILE] [STRATEGY]~n\c
                  \x20      bin/cpop plan DOMAIN.pddl PROBLEM.pddl \c
-                 [--depth N] [--time-limit S] [--output FILE] [--dot FILE]~n\c
+                 [--depth N] [--time-limit S] [--max-nodes N] [--output FILE] [--dot FILE] \c
+                 [STRATEGY]~n\c
                  \x20      bin/cpop agent --domain D --goal '[...]' \c
                  [--depth N] [--time-limit S] [--max-nodes N]~n\c
                  \x20      bin/cpop agent DOMAIN.pddl PROBLEM.pddl \c
-                 [--depth N] [--time-limit S] [--max-nodes N]~n", []).
+                 [--depth N] [--time-limit S] [--max-nodes N]~n\c
+                 STRATEGY: [--weight W] [--heuristic add|addr] [--flaw-order lcfr|zlifo]; \c
+                 none: the default for the task (a portfolio for PDDL)~n", []).
 
 command([Cmd|Args], Status) :-
     (   member(A, Args),
@@ -328,8 +343,10 @@ plan_command(Options, Status) :-
     number_option(Options, depth, 30, Depth0),
     Depth is integer(Depth0),
     search_limits(Options, Limits),
+    search_strategy(Options, Task, Strategy),
+    append([[depth(Depth)], Limits, Strategy], SearchOptions),
     initial_plan(Goals, Plan0),
-    pop_search(Domain, State, Plan0, Result, [depth(Depth)|Limits]),
+    pop_search(Domain, State, Plan0, Result, SearchOptions),
     (   Result = plan(Plan, stats(_, _, Seconds))
     ->  plan_steps(Plan, Steps),
         write_steps(Options, Task, Steps),
@@ -371,6 +388,55 @@ search_limits(Options, Limits) :-
                ; N \== none, NI is integer(N), L = max_nodes(NI)
                ),
             Limits).
+
+%!  search_strategy(+Options, +Task, -SearchOptions) is det.
+%
+%   The pop_search/5 options for --weight, --heuristic and --flaw-order,
+%   or, with none of them, the task's default: pop.pl's own for a Prolog
+%   domain (the plans the tests and the team rely on), a portfolio for a
+%   PDDL task.
+%
+%   @error cli_usage(Message) for a bad value.
+
+search_strategy(Options, Task, Strategy) :-
+    number_option(Options, weight, none, W),
+    (   W == none
+    ->  Strategy1 = []
+    ;   W >= 1
+    ->  Strategy1 = [weight(W)]
+    ;   format(string(M), "--weight must be a number of at least 1: ~w", [W]),
+        throw(cli_usage(M))
+    ),
+    choice_option(Options, heuristic, [add, addr], Strategy2),
+    choice_option(Options, flaw_order, [lcfr, zlifo], Strategy3),
+    append([Strategy1, Strategy2, Strategy3], Given),
+    (   Given == [],
+        Task = task(pddl, _, _, _)
+    ->  pddl_portfolio(Portfolio),
+        Strategy = [portfolio(Portfolio)]
+    ;   Strategy = Given
+    ).
+
+%   ZLIFO with ADDR solves most of the IPC blocks, gripper and miconic
+%   problems the bench runs; LCFR with h_add some blocks and depot
+%   problems the first does not (bench/README.md).
+pddl_portfolio([[heuristic(addr), flaw_order(zlifo)], []]).
+
+choice_option(Options, Name, Choices, Strategy) :-
+    Term =.. [Name, Text],
+    (   memberchk(Term, Options)
+    ->  atom_string(Choice, Text),
+        (   memberchk(Choice, Choices)
+        ->  Option =.. [Name, Choice],
+            Strategy = [Option]
+        ;   atomic_list_concat(Choices, ' or ', Allowed),
+            atomic_list_concat(Parts, '_', Name),
+            atomic_list_concat(Parts, '-', Flag),
+            format(string(M), "--~w must be ~w: ~w", [Flag, Allowed, Text]),
+            throw(cli_usage(M))
+        )
+    ;   Strategy = []
+    ).
 
 no_plan_message(exhausted, Depth, _, M) :-
     format(string(M), "none within the depth bound of ~d steps", [Depth]).

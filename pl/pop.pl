@@ -10,7 +10,7 @@
             op(1150, xfx, <-),
             op(1150, xfx, <<)
           ]).
-:- use_module(library(apply), [foldl/4, include/3, maplist/3]).
+:- use_module(library(apply), [foldl/4, include/3, exclude/3, maplist/3]).
 :- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4, reverse/2, clumped/2]).
 :- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, map_assoc/3, assoc_to_keys/2, assoc_to_values/2, list_to_assoc/2]).
 :- use_module(library(aggregate), [aggregate_all/3]).
@@ -20,7 +20,7 @@
 :- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
-:- use_module(library(debug), [debug/3]).
+:- use_module(library(debug), [debug/3, debugging/1]).
 :- use_module(library(yall), [(>>)/2, (>>)/3, (>>)/4, (>>)/5]).
 
 /** <module> Partial-order planning over a STRIPS domain module
@@ -211,14 +211,91 @@ pop_search(Domain0, State, Plan0, Result, Options) :-
     ),
     Limits = limits(DB, Deadline, MaxNodes),
     findall(Node, root_node(Ctx, Plan0, DB, Node), Roots),
-    empty_heap(Heap0),
-    empty_nb_set(Seen),
-    foldl(push_node(Ctx, Seen), Roots, Heap0-0, Heap-Seq),
-    length(Roots, NRoots),
-    search(Heap, Seq, Ctx, Limits, Seen, counts(0, NRoots), Outcome),
+    option(portfolio(Strategies), Options, [[]]),
+    must_be(list(list), Strategies),
+    (   Strategies == []
+    ->  domain_error(non_empty_portfolio, Strategies)
+    ;   true
+    ),
+    maplist(start_run(Ctx, Roots, Options), Strategies, Runs),
+    (   Runs = [run(Cfg, Heap, Seq, Seen, Counts)]
+    ->  search(Heap, Seq, Ctx, Cfg, Limits, Seen, Counts, Outcome0),
+        (   Outcome0 = paused(_, _, Counts1)
+        ->  Outcome = none(max_nodes, Counts1)
+        ;   Outcome = Outcome0
+        )
+    ;   portfolio(Runs, Ctx, Limits, Outcome)
+    ),
     get_time(T1),
     Seconds is T1 - T0,
     outcome_result(Outcome, Seconds, Result).
+
+%   run(Cfg, Heap, Seq, Seen, Counts): one strategy's search, its open
+%   list holding the roots.  Each strategy has its own set of plans
+%   seen: a plan one strategy has queued is not thereby done for another.
+start_run(Ctx, Roots, Options, Strategy, run(Cfg, Heap, Seq, Seen, counts(0, NRoots))) :-
+    append(Strategy, Options, StrategyOptions),
+    search_config(StrategyOptions, Cfg),
+    empty_heap(Heap0),
+    empty_nb_set(Seen),
+    foldl(push_node(Ctx, Cfg, Seen), Roots, Heap0-0, Heap-Seq),
+    length(Roots, NRoots).
+
+%   Several strategies searched in turn, each for a slice of expansions
+%   and resumed where it stopped, until one finds a plan or proves there
+%   is none (every strategy is complete within the depth bound, so one
+%   exhausting its space is a proof), the deadline passes or the node
+%   budget, shared by all, is spent.  Counts are totals over all.
+portfolio_slice(500).
+
+portfolio([Run|Runs], Ctx, limits(DB, Deadline, MaxNodes), Outcome) :-
+    Run = run(Cfg, Heap, Seq, Seen, Counts),
+    Counts = counts(E0, _),
+    runs_counts([Run|Runs], counts(Total, _)),
+    portfolio_slice(Slice),
+    (   MaxNodes == inf
+    ->  End is E0 + Slice
+    ;   End is E0 + min(Slice, MaxNodes - Total)
+    ),
+    search(Heap, Seq, Ctx, Cfg, limits(DB, Deadline, End), Seen, Counts, Out),
+    (   Out = paused(Heap1, Seq1, Counts1)
+    ->  append(Runs, [run(Cfg, Heap1, Seq1, Seen, Counts1)], Runs1),
+        runs_counts(Runs1, Totals),
+        Totals = counts(Total1, _),
+        (   MaxNodes \== inf,
+            Total1 >= MaxNodes
+        ->  Outcome = none(max_nodes, Totals)
+        ;   portfolio(Runs1, Ctx, limits(DB, Deadline, MaxNodes), Outcome)
+        )
+    ;   Out =.. [Kind, What, Counts1],
+        runs_counts([run(_, _, _, _, Counts1)|Runs], Totals),
+        Outcome =.. [Kind, What, Totals]
+    ).
+
+runs_counts(Runs, counts(E, G)) :-
+    foldl([run(_, _, _, _, counts(E1, G1)), E0-G0, E2-G2]>>( E2 is E0 + E1,
+                                                             G2 is G0 + G1
+                                                           ),
+          Runs, 0-0, E-G).
+
+%   cfg(Weight, Heuristic, FlawOrder) from the options, checked.
+search_config(Options, cfg(W, Heur, Flaw)) :-
+    option(weight(W), Options, 1),
+    must_be(number, W),
+    (   W >= 1
+    ->  true
+    ;   domain_error(weight_of_at_least_1, W)
+    ),
+    option(heuristic(Heur), Options, add),
+    one_of(Heur, [add, addr], heuristic),
+    option(flaw_order(Flaw), Options, lcfr),
+    one_of(Flaw, [lcfr, zlifo], flaw_order).
+
+one_of(X, Xs, What) :-
+    (   memberchk(X, Xs)
+    ->  true
+    ;   domain_error(What, X)
+    ).
 
 outcome_result(found(Plan, counts(E, G)), S, plan(Plan, stats(E, G, S))).
 outcome_result(none(Why, counts(E, G)), S, no_plan(Why, stats(E, G, S))).
@@ -690,11 +767,28 @@ fluent_cost(ctx(_, _, _, h(Costs, ByPI, _, _), _), P, Cost) :-
 %   of lifted steps would look almost done.  A lifted step with no
 %   reachable instance fails the plan.
 
-plan_h(Ctx, plan(As, _, _, Agenda, _), H) :-
+plan_h(Ctx, Heur, Plan, H) :-
+    Plan = plan(As, _, _, Agenda0, _),
+    (   Heur == addr
+    ->  exclude(reusable(Ctx, Plan), Agenda0, Agenda)
+    ;   Agenda = Agenda0
+    ),
     foldl(step_goals_cost(Ctx, Agenda), As, 0, H1),
     include(goal_of_ground_step(As), Agenda, Direct),
     goals_cost(Ctx, Direct, H2),
     H is H1 + H2.
+
+%   ADDR: an open fluent condition that an existing step can supply
+%   costs nothing.
+reusable(Ctx, Plan, goal(P, N)) :-
+    classify(Ctx, P, fluent),
+    Plan = plan(As, Os, _, _, _),
+    ctx_domain(Ctx, Domain),
+    member(act(M, A), As),
+    M \== N,
+    \+ \+ ( Domain:achieves(A, E), E = P ),
+    \+ before(N, M, Os),
+    !.
 
 goal_of_ground_step(As, goal(_, N)) :-
     (   N == finish
@@ -783,15 +877,15 @@ normalise_agenda(Ctx, [goal(C, N)|Gs], DC0, Agenda, DC) :-
     normalise_agenda(Ctx, Gs, DC1, Agenda2, DC),
     append(Agenda1, Agenda2, Agenda).
 
-push_node(Ctx, Seen, Node, Heap0-Seq0, Heap-Seq) :-
+push_node(Ctx, cfg(W, Heur, _), Seen, Node, Heap0-Seq0, Heap-Seq) :-
     Node = node(Plan, _),
     variant_sha1(Plan, Key),
     add_nb_set(Key, Seen, New),
     (   New == true,
-        plan_h(Ctx, Plan, H)
+        plan_h(Ctx, Heur, Plan, H)
     ->  Plan = plan(As, _, _, _, _),
         length(As, G),
-        F is G + H,
+        F is G + W*H,
         Seq is Seq0 + 1,
         Tie is -Seq,
         add_to_heap(Heap0, p(F, H, Tie), Node, Heap)
@@ -799,34 +893,49 @@ push_node(Ctx, Seen, Node, Heap0-Seq0, Heap-Seq) :-
         Seq = Seq0
     ).
 
-search(Heap0, Seq0, Ctx, Limits, Seen, Counts0, Outcome) :-
+search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     Limits = limits(DB, Deadline, MaxNodes),
     Counts0 = counts(Expanded0, Generated0),
     (   heap_size(Heap0, 0)
     ->  Outcome = none(exhausted, Counts0)
     ;   MaxNodes \== inf,
         Expanded0 >= MaxNodes
-    ->  Outcome = none(max_nodes, Counts0)
+    ->  Outcome = paused(Heap0, Seq0, Counts0)
     ;   Deadline \== inf,
         get_time(Now),
         Now > Deadline
     ->  Outcome = none(time_limit, Counts0)
-    ;   get_from_heap(Heap0, _, Node, Heap1),
+    ;   get_from_heap(Heap0, Pri, Node, Heap1),
         Node = node(Plan, Threats0),
+        debug_progress(Expanded0, Pri, Node),
         live_threats(Plan, Ctx, Threats0, Threats),
         Expanded is Expanded0 + 1,
         (   Threats == [],
             Plan = plan(_, _, _, [], _)
         ->  Outcome = found(Plan, counts(Expanded, Generated0))
-        ;   findall(Child, refine(Ctx, DB, node(Plan, Threats), Child), Children),
+        ;   findall(Child, refine(Ctx, DB, Cfg, node(Plan, Threats), Child), Children),
             length(Children, NC),
             Generated is Generated0 + NC,
             debug(cpop(search), 'expanded ~d: ~p, ~d children',
                   [Expanded, Plan, NC]),
-            foldl(push_node(Ctx, Seen), Children, Heap1-Seq0, Heap2-Seq),
-            search(Heap2, Seq, Ctx, Limits, Seen,
+            foldl(push_node(Ctx, Cfg, Seen), Children, Heap1-Seq0, Heap2-Seq),
+            search(Heap2, Seq, Ctx, Cfg, Limits, Seen,
                    counts(Expanded, Generated), Outcome)
         )
+    ).
+
+%   Every 500 expansions, under debug(cpop(progress)): the priority
+%   p(F, H, Tie) of the node taken and its size, to see where a search
+%   stalls (a plateau of F, an H that says done while flaws remain).
+debug_progress(Expanded, Pri, node(plan(As, _, _, Agenda, _), Threats)) :-
+    (   Expanded mod 500 =:= 0,
+        debugging(cpop(progress))
+    ->  length(As, NS),
+        length(Agenda, NA),
+        length(Threats, NT),
+        debug(cpop(progress), '~D expanded: next ~w, ~D steps, ~D open, ~D threats',
+              [Expanded, Pri, NS, NA, NT])
+    ;   true
     ).
 
 live_threats(Plan, Ctx, Threats0, Threats) :-
@@ -841,28 +950,41 @@ live_threats(Plan, Ctx, Threats0, Threats) :-
 %   Child resolves one flaw of Node: its first threat if it has one,
 %   else its least-cost open condition.
 
-refine(Ctx, _DB, node(Plan0, [threat(S, Link)|Threats0]), node(Plan, Threats0)) :-
+refine(Ctx, _DB, _Cfg, node(Plan0, [threat(S, Link)|Threats0]), node(Plan, Threats0)) :-
     !,
     resolve_threat(Ctx, S, Link, Plan0, Plan1),
     propagate(Ctx, Plan1, Plan).
-refine(Ctx, DB, node(Plan0, Threats0), node(Plan, Threats)) :-
+refine(Ctx, DB, cfg(_, _, Flaw), node(Plan0, Threats0), node(Plan, Threats)) :-
     Plan0 = plan(As, Os, Ls, Agenda0, DC),
-    select_flaw(Ctx, Plan0, Agenda0, Goal, Kind, Agenda1),
+    select_flaw(Flaw, Ctx, Plan0, Agenda0, Goal, Kind, Agenda1),
     resolve_goal(Kind, Ctx, DB, Goal, plan(As, Os, Ls, Agenda1, DC), Plan1, New),
     propagate(Ctx, Plan1, Plan),
     new_threats(Ctx, New, Plan, Threats1),
     append(Threats1, Threats0, Threats).
 
-select_flaw(Ctx, Plan, Agenda0, Goal, Kind, Agenda) :-
+select_flaw(Flaw, Ctx, Plan, Agenda0, Goal, Kind, Agenda) :-
     findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
                       flaw_cost(Ctx, Plan, C, N, Cost)
                     ),
             Costs),
-    min_cost_index(Costs, I),
+    flaw_index(Flaw, Costs, Agenda0, I),
     nth1(I, Agenda0, Goal, Agenda),
     Goal = goal(C, _),
     classify(Ctx, C, Kind).
 
+flaw_index(lcfr, Costs, _, I) :-
+    min_cost_index(Costs, I).
+flaw_index(zlifo, Costs, _, I) :-
+    min_cost_index(Costs, I0),
+    nth1(I0, Costs, C0-_),
+    (   number(C0),
+        C0 =< 1
+    ->  I = I0
+    ;   member(C-I1, Costs),
+        number(C)
+    ->  I = I1
+    ;   I = I0
+    ).
 min_cost_index([C0-I0|Cs], I) :-
     foldl([C-J, B0-K0, B-K]>>( cost_less(C, B0)
                               -> B = C, K = J
@@ -913,11 +1035,11 @@ achiever(Ctx, _, P, _) :-
     start_atom(Ctx, P, Atom),
     \+ Atom \= P.
 achiever(Ctx, plan(As, Os, _, _, _), P, N) :-
+    ctx_domain(Ctx, Domain),
     member(act(M, A), As),
     M \== N,
-    \+ before(N, M, Os),
-    ctx_domain(Ctx, Domain),
-    \+ \+ ( Domain:achieves(A, E), E = P ).
+    \+ \+ ( Domain:achieves(A, E), E = P ),
+    \+ before(N, M, Os).
 
 %!  resolve_goal(+Kind, +Ctx, +DB, +Goal, +Plan0, -Plan, -New) is nondet.
 %
@@ -1167,14 +1289,18 @@ link_threat(Ctx, Plan, L, threat(S, L)) :-
 
 %   S threatens the link if it may come between its ends and deletes
 %   something that unifies with the link's fluent.
+%   The delete is checked first: it rules out most pairs, and cheaper
+%   than the orderings.
 is_threat(Ctx, plan(As, Os, _, _, _), threat(S, cl(A, P, B))) :-
-    possibly_between(S, A, B, Os),
+    S \== A,
+    S \== B,
     memberchk_step(S, As, Act),
     ctx_domain(Ctx, Domain),
     current_predicate(Domain:deletes/2),
     \+ \+ ( Domain:deletes(Act, Q),
             Q = P
-          ).
+          ),
+    possibly_between(S, A, B, Os).
 
 memberchk_step(S, As, Act) :-
     memberchk(act(S, Act), As).
