@@ -121,6 +121,28 @@ refinements (LCFR), newest first among equals.  Threats are resolved by
 promotion, demotion and, when the threat exists only under a unification,
 separation (an inequality constraint).  Plans seen before (variant) are
 pruned.  A plan may hold at most DB steps (the paper's depth bound).
+
+That is the default strategy; options choose others (Younes & Simmons'
+VHPOP, 2003, has them all):
+
+  - `weight(W)`: weighted A*, f = steps + W*h (VHPOP ran W = 5 at the
+    IPC).  Greedier for W > 1, no longer shortest-first.
+  - `heuristic(addr)`: h_add with reuse (VHPOP's ADDR): an open
+    condition that a step already in the plan adds, and that may come
+    before the step needing it, costs nothing, as linking to it adds no
+    step.  (h_add counts it again, so it overestimates plans that share
+    steps, e.g. one move serving many drops.)
+  - `flaw_order(zlifo)`: ZLIFO (Gerevini & Schubert): a forced open
+    condition (at most one refinement) first, else the newest.  LCFR
+    postpones conditions with many achievers such as `handempty`,
+    whose links then conflict in bulk; ZLIFO works on the newest step
+    until it is supported.
+  - `portfolio([Strategy, ...])`: several strategies (each a list of the
+    options above, on top of the others) take turns of `slice(N)`
+    expansions (default 500), each resumed where it stopped, the node budget shared; the first
+    plan found wins and one strategy exhausting its space (each is
+    complete within DB) proves there is none.  bin/cpop plan uses
+    `portfolio([[heuristic(addr), flaw_order(zlifo)], []])` for PDDL.
 */
 
 :- meta_predicate
@@ -149,11 +171,22 @@ plan(Domain, State, Goals, Plan) :-
 %
 %     - depth(+DB): at most DB steps (default 30);
 %     - time_limit(+Seconds): give up after Seconds of search;
-%     - max_nodes(+N): give up after expanding N partial plans.
+%     - max_nodes(+N): give up after expanding N partial plans;
+%     - weight(+W): f = steps + W*h, W a number >= 1 (default 1);
+%     - heuristic(+H): `add` (default) or `addr`;
+%     - flaw_order(+F): `lcfr` (default) or `zlifo`;
+%     - portfolio(+Strategies): a non-empty list of option lists
+%       (weight, heuristic, flaw_order) searched in turns of
+%     - slice(+N) expansions each (default 500).
 %
+%   See "Search" in the module header.
 %   @error existence_error(module, Domain) if Domain is not loaded.
 %   @error type_error(nonneg, DB) if DB is not a non-negative integer.
 %   @error domain_error(non_negative_seconds, T) for a negative time limit.
+%   @error domain_error(weight_of_at_least_1, W), domain_error(heuristic, H),
+%   domain_error(flaw_order, F) or domain_error(non_empty_portfolio, [])
+%   for a bad strategy option; type_error(number, W) for a weight that
+%   is no number.
 %   @error domain_error(fluent, Goal) if a goal is no condition of Domain.
 %   @error existence_error(preconditions, Domain:Action) if an action has
 %   no preconditions/2 clause.
@@ -224,7 +257,9 @@ pop_search(Domain0, State, Plan0, Result, Options) :-
         ->  Outcome = none(max_nodes, Counts1)
         ;   Outcome = Outcome0
         )
-    ;   portfolio(Runs, Ctx, Limits, Outcome)
+    ;   option(slice(Slice), Options, 500),
+        must_be(positive_integer, Slice),
+        portfolio(Runs, Ctx, Slice, Limits, Outcome)
     ),
     get_time(T1),
     Seconds is T1 - T0,
@@ -246,13 +281,10 @@ start_run(Ctx, Roots, Options, Strategy, run(Cfg, Heap, Seq, Seen, counts(0, NRo
 %   is none (every strategy is complete within the depth bound, so one
 %   exhausting its space is a proof), the deadline passes or the node
 %   budget, shared by all, is spent.  Counts are totals over all.
-portfolio_slice(500).
-
-portfolio([Run|Runs], Ctx, limits(DB, Deadline, MaxNodes), Outcome) :-
+portfolio([Run|Runs], Ctx, Slice, limits(DB, Deadline, MaxNodes), Outcome) :-
     Run = run(Cfg, Heap, Seq, Seen, Counts),
     Counts = counts(E0, _),
     runs_counts([Run|Runs], counts(Total, _)),
-    portfolio_slice(Slice),
     (   MaxNodes == inf
     ->  End is E0 + Slice
     ;   End is E0 + min(Slice, MaxNodes - Total)
@@ -265,7 +297,7 @@ portfolio([Run|Runs], Ctx, limits(DB, Deadline, MaxNodes), Outcome) :-
         (   MaxNodes \== inf,
             Total1 >= MaxNodes
         ->  Outcome = none(max_nodes, Totals)
-        ;   portfolio(Runs1, Ctx, limits(DB, Deadline, MaxNodes), Outcome)
+        ;   portfolio(Runs1, Ctx, Slice, limits(DB, Deadline, MaxNodes), Outcome)
         )
     ;   Out =.. [Kind, What, Counts1],
         runs_counts([run(_, _, _, _, Counts1)|Runs], Totals),

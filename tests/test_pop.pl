@@ -1,5 +1,5 @@
 /*  plunit tests for pl/pop.pl: plans, threats, static and derived
-    conditions, limits and errors.
+    conditions, limits, search strategies and errors.
 */
 
 :- ensure_loaded(cpop_path).
@@ -7,6 +7,7 @@
 :- use_module(cpop(pop)).
 :- use_module(cpop(domains/blocks), []).
 :- use_module(cpop(domains/grid), []).
+:- use_module(cpop(pddl), [pddl_load/5]).
 :- use_module(library(plunit)).
 :- use_module(library(lists), [nth1/3, subtract/3, member/2]).
 :- use_module(library(apply), [foldl/4, maplist/2]).
@@ -278,3 +279,119 @@ test(error_unknown_domain, error(existence_error(module, no_such_domain))) :-
     plan(no_such_domain, [], [g], _).
 
 :- end_tests(pop).
+
+%   A PDDL task of tests/pddl/, planned from scratch with Options:
+%   the search result and the task (module, state, goals).
+:- prolog_load_context(directory, Dir),
+   asserta(pop_tests_dir(Dir)).
+
+pddl_search(Name, Options, Result, task(D, S, G)) :-
+    pop_tests_dir(Dir),
+    atomic_list_concat([Dir, '/pddl/', Name], Base),
+    file_directory_name(Base, TaskDir),
+    atom_concat(TaskDir, '/domain.pddl', DomainFile),
+    atom_concat(Base, '.pddl', ProblemFile),
+    pddl_load(DomainFile, ProblemFile, D, S, G),
+    initial_plan(G, P0),
+    pop_search(D, S, P0, Result, [depth(30)|Options]).
+
+%   Result is a plan that solves the task; Expanded its node count, Len
+%   its number of steps.
+solved(Result, task(D, S, G), Expanded, Len) :-
+    Result = plan(Plan, stats(Expanded, _, _)),
+    assertion(solves(D, S, G, Plan)),
+    plan_steps(Plan, Steps),
+    length(Steps, Len).
+
+:- begin_tests(pop_strategies).
+
+test(defaults_are_astar_add_lcfr) :-
+    pddl_search('gripper/p02', [], R0, T),
+    pddl_search('gripper/p02', [weight(1), heuristic(add), flaw_order(lcfr)], R1, T1),
+    solved(R0, T, E0, L0),
+    solved(R1, T1, E1, L1),
+    assertion(E0-L0 == E1-L1).
+
+test(addr_reuses_existing_steps) :-
+    % hanoi: the moves that free a peg serve several conditions; with
+    % reuse counted as free the search expands far fewer plans
+    pddl_search('hanoi/p01', [], R0, T0),
+    pddl_search('hanoi/p01', [heuristic(addr)], R1, T1),
+    solved(R0, T0, E0, L0),
+    solved(R1, T1, E1, L1),
+    assertion(L1 == L0),
+    assertion(E1 * 5 < E0).
+
+test(zlifo_works_on_the_newest_step) :-
+    % gripper: LCFR leaves the free/at-robby links to the end and finds
+    % a 9-step plan; ZLIFO the optimal 8 steps, in fewer expansions
+    pddl_search('gripper/p02', [], R0, T0),
+    pddl_search('gripper/p02', [flaw_order(zlifo)], R1, T1),
+    solved(R0, T0, E0, L0),
+    solved(R1, T1, E1, L1),
+    assertion(L0 == 9),
+    assertion(L1 == 8),
+    assertion(E1 < E0).
+
+test(weighted_astar_is_greedier) :-
+    % f = g + 5h: a valid plan, longer than A*'s on gripper
+    pddl_search('gripper/p02', [weight(5)], R5, T5),
+    pddl_search('gripper/p02', [], R1, T1),
+    solved(R5, T5, _, L5),
+    solved(R1, T1, _, L1),
+    assertion(L5 > L1).
+
+test(strategies_prove_no_plan_within_depth, Whys == [exhausted, exhausted, exhausted, exhausted]) :-
+    sussman_state(S),
+    initial_plan([on(a, b), on(b, c)], P0),
+    findall(Why, ( member(O, [[weight(5)], [heuristic(addr)], [flaw_order(zlifo)],
+                              [portfolio([[heuristic(addr), flaw_order(zlifo)], []])]]),
+                   pop_search(blocks, S, P0, no_plan(Why, _), [depth(2)|O])
+                 ),
+            Whys).
+
+test(portfolio_takes_turns) :-
+    % LCFR and ZLIFO in turns of 10 expansions: ZLIFO's plan, found
+    % after as many LCFR expansions as its own
+    pddl_search('gripper/p02', [flaw_order(zlifo)], RZ, _),
+    RZ = plan(PZ, stats(EZ, _, _)),
+    pddl_search('gripper/p02', [portfolio([[], [flaw_order(zlifo)]]), slice(10)], RP, T),
+    solved(RP, T, EP, _),
+    RP = plan(PP, _),
+    assertion(PP =@= PZ),
+    assertion(EP =:= 2 * EZ).
+
+test(portfolio_first_strategy_first) :-
+    pddl_search('gripper/p02', [flaw_order(zlifo)], plan(PZ, stats(EZ, _, _)), _),
+    pddl_search('gripper/p02', [portfolio([[flaw_order(zlifo)], []])], plan(PP, stats(EP, _, _)), _),
+    assertion(PP =@= PZ),
+    assertion(EP == EZ).
+
+test(portfolio_shares_the_node_budget, Why-E == max_nodes-25) :-
+    pddl_search('gripper/p02', [portfolio([[], [flaw_order(zlifo)]]), slice(10), max_nodes(25)],
+                no_plan(Why, stats(E, _, _)), _).
+
+test(error_weight_below_one, error(domain_error(weight_of_at_least_1, 0.5))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _, [weight(0.5)]).
+
+test(error_weight_not_a_number, error(type_error(number, heavy))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _, [weight(heavy)]).
+
+test(error_unknown_heuristic, error(domain_error(heuristic, ff))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _, [heuristic(ff)]).
+
+test(error_unknown_flaw_order, error(domain_error(flaw_order, fifo))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _, [flaw_order(fifo)]).
+
+test(error_empty_portfolio, error(domain_error(non_empty_portfolio, []))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _, [portfolio([])]).
+
+test(error_bad_strategy_in_portfolio, error(domain_error(flaw_order, fifo))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _,
+         [portfolio([[], [flaw_order(fifo)]])]).
+
+test(error_bad_slice, error(type_error(positive_integer, 0))) :-
+    plan(blocks, [on(a, table), clear(a)], [on(a, table)], _,
+         [portfolio([[], [flaw_order(zlifo)]]), slice(0)]).
+
+:- end_tests(pop_strategies).
