@@ -9,14 +9,19 @@ published IPC-2002 results, tabulated below as reported) with no invalid
 plan, ever.
 
 A full run (140 problems x 3 planners x up to 30 s) takes hours, so by
-default only the first --per-domain (5) problems of each domain run;
---all runs them all.  Prints a Markdown table and a summary for
-bench/README.md.
+default only the problems VHPOP's claim is about run: blocks 01-08 (its
+five blocks problems are among them), and 01-05 of gripper, logistics,
+depot and miconic; --per-domain N takes the first N of every domain,
+--all runs them all.  cpop runs `bin/cpop plan` with its defaults for
+PDDL (a portfolio of two strategies, see pl/cli.pl) unless --cpop-args
+says otherwise.  Prints a Markdown table and a summary, solved counts
+against VHPOP's, for bench/README.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import re
 import shutil
@@ -47,6 +52,9 @@ VHPOP_SOLVED = {
     "miconic": set(),
 }
 
+# The default selection: the first N problems of each domain.
+DEFAULT_PER_DOMAIN = {"blocks": 8, "gripper": 5, "logistics": 5, "depot": 5, "miconic": 5}
+
 COST_LINE = re.compile(r"; cost (\d+), time (\d+(?:\.\d+)?) s")
 
 
@@ -67,9 +75,10 @@ class Result:
         return f"{self.outcome} ({self.wall_s:.0f} s)" if self.outcome == "time-out" else self.outcome
 
 
-def run_cpop(domain: Path, problem: Path, limit_s: float, depth: int) -> Result:
+def run_cpop(domain: Path, problem: Path, limit_s: float, depth: int,
+             extra_args: list[str]) -> Result:
     run = uptools.cpop_plan(domain, problem, "--time-limit", f"{limit_s:g}", "--depth", str(depth),
-                            timeout_s=limit_s + 15)
+                            *extra_args, timeout_s=limit_s + 15)
     if run.timed_out:
         return Result("time-out", run.wall_s)
     if run.status == 1:
@@ -113,8 +122,9 @@ def task_number(problem: Path) -> int:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--all", action="store_true", help="every problem (hours)")
-    parser.add_argument("--per-domain", type=int, default=5,
-                        help="the first N problems of each domain (default 5)")
+    parser.add_argument("--per-domain", type=int, default=None,
+                        help="the first N problems of each domain (default: blocks 8, "
+                             "the others 5)")
     parser.add_argument("--time-limit", type=float, default=30.0,
                         help="seconds per planner and problem (default 30)")
     parser.add_argument("--depth", type=int, default=200,
@@ -123,23 +133,33 @@ def main() -> int:
                         help=f"comma-separated subset of {','.join(DOMAINS)}")
     parser.add_argument("--planners", default="cpop,gbf,astar",
                         help="comma-separated subset of cpop,gbf,astar (default all three)")
+    parser.add_argument("--cpop-args", default="",
+                        help="extra arguments for bin/cpop plan, e.g. '--heuristic addr "
+                             "--flaw-order zlifo' (default none: its PDDL portfolio)")
     args = parser.parse_args()
     if not BENCHMARKS.is_dir():
         print(f"bench_pddl: {BENCHMARKS} not found; nothing to run", file=sys.stderr)
         return 0
 
     all_planners = {
-        "cpop": ("cpop", lambda d, p: run_cpop(d, p, args.time_limit, args.depth)),
+        "cpop": ("cpop", lambda d, p: run_cpop(d, p, args.time_limit, args.depth,
+                                               args.cpop_args.split())),
         "gbf": ("pyperplan gbf hff",
                 lambda d, p: run_pyperplan(d, p, "gbf", "hff", args.time_limit)),
         "astar": ("pyperplan astar lmcut",
                   lambda d, p: run_pyperplan(d, p, "astar", "lmcut", args.time_limit)),
     }
     planners = dict(all_planners[key] for key in args.planners.split(","))
+    if args.all:
+        selection = "all problems"
+    elif args.per_domain is not None:
+        selection = f"first {args.per_domain} per domain"
+    else:
+        selection = ", ".join(f"{d} 01-{n:02d}" for d, n in DEFAULT_PER_DOMAIN.items())
     print(f"# PDDL planning: {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, "
           f"{platform.node()}, {platform.processor() or platform.machine()}, "
-          f"limit {args.time_limit:g} s, "
-          f"{'all problems' if args.all else f'first {args.per_domain} per domain'}")
+          f"load average {os.getloadavg()[0]:.1f}, limit {args.time_limit:g} s, {selection}, "
+          f"cpop args {args.cpop_args or '(defaults)'}")
     print()
     print("| problem | " + " | ".join(planners) + " | VHPOP |")
     print("|---|" + "---|" * (len(planners) + 1))
@@ -150,7 +170,7 @@ def main() -> int:
         domain = BENCHMARKS / dom / "domain.pddl"
         problems = sorted((BENCHMARKS / dom).glob("task*.pddl"))
         if not args.all:
-            problems = problems[:args.per_domain]
+            problems = problems[:args.per_domain or DEFAULT_PER_DOMAIN.get(dom, 5)]
         for problem in problems:
             cells = []
             for name, planner in planners.items():
@@ -179,6 +199,14 @@ def main() -> int:
     print("| **total** | " + " | ".join(str(sum(solved[n].values())) for n in planners)
           + f" | {sum(vhpop.values())} |")
     print("| invalid plans | " + " | ".join(str(invalid[n]) for n in planners) + " | |")
+    print()
+    total_vhpop = sum(vhpop.values())
+    for name in planners:
+        total = sum(solved[name].values())
+        verdict = "more than" if total > total_vhpop else "not more than"
+        print(f"{name}: {total} solved, {verdict} VHPOP's {total_vhpop} on these problems; "
+              f"{invalid[name]} invalid")
+    print(f"load average at the end: {os.getloadavg()[0]:.1f} (a shared machine: see bench/README.md)")
     return 1 if any(invalid.values()) else 0
 
 
