@@ -16,11 +16,11 @@
 :- use_module(library(aggregate), [aggregate_all/3]).
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
 :- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
-:- use_module(library(ordsets), [ord_union/3, ord_memberchk/2, list_to_ord_set/2]).
+:- use_module(library(ordsets), [ord_union/3, list_to_ord_set/2]).
 :- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
-:- use_module(library(debug), [debug/3, debugging/1]).
+:- use_module(library(debug), [debug/3]).
 :- use_module(library(yall), [(>>)/2, (>>)/3, (>>)/4, (>>)/5]).
 
 /** <module> Partial-order planning over a STRIPS domain module
@@ -138,8 +138,9 @@ VHPOP, 2003, has them all):
     whose links then conflict in bulk; ZLIFO works on the newest step
     until it is supported.
   - `portfolio([Strategy, ...])`: several strategies (each a list of the
-    options above, on top of the others) take turns of `slice(N)`
-    expansions (default 500), each resumed where it stopped, the node budget shared; the first
+    options above, on top of the others) take turns, each until it has
+    generated `slice(N)` more plans (default 2000), resumed where it
+    stopped, the node budget shared; the first
     plan found wins and one strategy exhausting its space (each is
     complete within DB) proves there is none.  bin/cpop plan uses
     `portfolio([[heuristic(addr), flaw_order(zlifo)], []])` for PDDL.
@@ -176,8 +177,9 @@ plan(Domain, State, Goals, Plan) :-
 %     - heuristic(+H): `add` (default) or `addr`;
 %     - flaw_order(+F): `lcfr` (default) or `zlifo`;
 %     - portfolio(+Strategies): a non-empty list of option lists
-%       (weight, heuristic, flaw_order) searched in turns of
-%     - slice(+N) expansions each (default 500).
+%       (weight, heuristic, flaw_order) searched in turns, each turn
+%       until a strategy has generated
+%     - slice(+N) more partial plans (default 2000).
 %
 %   See "Search" in the module header.
 %   @error existence_error(module, Domain) if Domain is not loaded.
@@ -242,7 +244,7 @@ pop_search(Domain0, State, Plan0, Result, Options) :-
     ->  true
     ;   must_be(nonneg, MaxNodes)
     ),
-    Limits = limits(DB, Deadline, MaxNodes),
+    Limits = limits(DB, Deadline, MaxNodes, inf),
     findall(Node, root_node(Ctx, Plan0, DB, Node), Roots),
     option(portfolio(Strategies), Options, [[]]),
     must_be(list(list), Strategies),
@@ -257,7 +259,7 @@ pop_search(Domain0, State, Plan0, Result, Options) :-
         ->  Outcome = none(max_nodes, Counts1)
         ;   Outcome = Outcome0
         )
-    ;   option(slice(Slice), Options, 500),
+    ;   option(slice(Slice), Options, 2000),
         must_be(positive_integer, Slice),
         portfolio(Runs, Ctx, Slice, Limits, Outcome)
     ),
@@ -276,20 +278,23 @@ start_run(Ctx, Roots, Options, Strategy, run(Cfg, Heap, Seq, Seen, counts(0, NRo
     foldl(push_node(Ctx, Cfg, Seen), Roots, Heap0-0, Heap-Seq),
     length(Roots, NRoots).
 
-%   Several strategies searched in turn, each for a slice of expansions
-%   and resumed where it stopped, until one finds a plan or proves there
-%   is none (every strategy is complete within the depth bound, so one
-%   exhausting its space is a proof), the deadline passes or the node
-%   budget, shared by all, is spent.  Counts are totals over all.
-portfolio([Run|Runs], Ctx, Slice, limits(DB, Deadline, MaxNodes), Outcome) :-
+%   Several strategies searched in turn, each until it has generated
+%   Slice more plans (the work of an expansion is in its children, and
+%   strategies differ in children per expansion tenfold), resumed where
+%   it stopped, until one finds a plan or proves there is none (every
+%   strategy is complete within the depth bound, so one exhausting its
+%   space is a proof), the deadline passes or the expansion budget,
+%   shared by all, is spent.  Counts are totals over all.
+portfolio([Run|Runs], Ctx, Slice, limits(DB, Deadline, MaxNodes, _), Outcome) :-
     Run = run(Cfg, Heap, Seq, Seen, Counts),
-    Counts = counts(E0, _),
+    Counts = counts(E0, G0),
     runs_counts([Run|Runs], counts(Total, _)),
     (   MaxNodes == inf
-    ->  End is E0 + Slice
-    ;   End is E0 + min(Slice, MaxNodes - Total)
+    ->  End = inf
+    ;   End is E0 + MaxNodes - Total
     ),
-    search(Heap, Seq, Ctx, Cfg, limits(DB, Deadline, End), Seen, Counts, Out),
+    GenEnd is G0 + Slice,
+    search(Heap, Seq, Ctx, Cfg, limits(DB, Deadline, End, GenEnd), Seen, Counts, Out),
     (   Out = paused(Heap1, Seq1, Counts1)
     ->  append(Runs, [run(Cfg, Heap1, Seq1, Seen, Counts1)], Runs1),
         runs_counts(Runs1, Totals),
@@ -297,7 +302,7 @@ portfolio([Run|Runs], Ctx, Slice, limits(DB, Deadline, MaxNodes), Outcome) :-
         (   MaxNodes \== inf,
             Total1 >= MaxNodes
         ->  Outcome = none(max_nodes, Totals)
-        ;   portfolio(Runs1, Ctx, Slice, limits(DB, Deadline, MaxNodes), Outcome)
+        ;   portfolio(Runs1, Ctx, Slice, limits(DB, Deadline, MaxNodes, inf), Outcome)
         )
     ;   Out =.. [Kind, What, Counts1],
         runs_counts([run(_, _, _, _, Counts1)|Runs], Totals),
@@ -926,20 +931,22 @@ push_node(Ctx, cfg(W, Heur, _), Seen, Node, Heap0-Seq0, Heap-Seq) :-
     ).
 
 search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
-    Limits = limits(DB, Deadline, MaxNodes),
+    Limits = limits(DB, Deadline, MaxNodes, MaxGenerated),
     Counts0 = counts(Expanded0, Generated0),
     (   heap_size(Heap0, 0)
     ->  Outcome = none(exhausted, Counts0)
     ;   MaxNodes \== inf,
         Expanded0 >= MaxNodes
     ->  Outcome = paused(Heap0, Seq0, Counts0)
+    ;   MaxGenerated \== inf,
+        Generated0 >= MaxGenerated
+    ->  Outcome = paused(Heap0, Seq0, Counts0)
     ;   Deadline \== inf,
         get_time(Now),
         Now > Deadline
     ->  Outcome = none(time_limit, Counts0)
-    ;   get_from_heap(Heap0, Pri, Node, Heap1),
+    ;   get_from_heap(Heap0, _, Node, Heap1),
         Node = node(Plan, Threats0),
-        debug_progress(Expanded0, Pri, Node),
         live_threats(Plan, Ctx, Threats0, Threats),
         Expanded is Expanded0 + 1,
         (   Threats == [],
@@ -954,20 +961,6 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
             search(Heap2, Seq, Ctx, Cfg, Limits, Seen,
                    counts(Expanded, Generated), Outcome)
         )
-    ).
-
-%   Every 500 expansions, under debug(cpop(progress)): the priority
-%   p(F, H, Tie) of the node taken and its size, to see where a search
-%   stalls (a plateau of F, an H that says done while flaws remain).
-debug_progress(Expanded, Pri, node(plan(As, _, _, Agenda, _), Threats)) :-
-    (   Expanded mod 500 =:= 0,
-        debugging(cpop(progress))
-    ->  length(As, NS),
-        length(Agenda, NA),
-        length(Threats, NT),
-        debug(cpop(progress), '~D expanded: next ~w, ~D steps, ~D open, ~D threats',
-              [Expanded, Pri, NS, NA, NT])
-    ;   true
     ).
 
 live_threats(Plan, Ctx, Threats0, Threats) :-
@@ -1253,14 +1246,16 @@ constrains(Vs, C) :-
 
 %!  before(+A, +B, +Os) is semidet.
 %
-%   A necessarily precedes B.
+%   A necessarily precedes B.  Os and the step indices are ground, so
+%   memberchk/2 (in C) finds A < B exactly as ord_memberchk/2 would, and
+%   faster on orderings of the size plans have.
 
 before(A, B, Os) :-
     (   A == start
     ->  B \== start
     ;   B == finish
     ->  A \== finish
-    ;   ord_memberchk(A < B, Os)
+    ;   memberchk(A < B, Os)
     ).
 
 %!  add_order(+A, +B, +Os0, -Os) is semidet.
@@ -1274,9 +1269,9 @@ add_order(A, B, Os0, Os) :-
     ->  fail
     ;   ( A == start ; B == finish )
     ->  Os = Os0
-    ;   ord_memberchk(A < B, Os0)
+    ;   memberchk(A < B, Os0)
     ->  Os = Os0
-    ;   ord_memberchk(B < A, Os0)
+    ;   memberchk(B < A, Os0)
     ->  fail
     ;   findall(P, member(P < A, Os0), Ps),
         findall(S, member(B < S, Os0), Ss),

@@ -351,15 +351,18 @@ test(strategies_prove_no_plan_within_depth, Whys == [exhausted, exhausted, exhau
             Whys).
 
 test(portfolio_takes_turns) :-
-    % LCFR and ZLIFO in turns of 10 expansions: ZLIFO's plan, found
-    % after as many LCFR expansions as its own
+    % LCFR first and ZLIFO in turns of 10 generated plans: ZLIFO's plan
+    % (it needs fewer expansions), after some LCFR expansions too, and
+    % fewer than LCFR alone needs
     pddl_search('gripper/p02', [flaw_order(zlifo)], RZ, _),
     RZ = plan(PZ, stats(EZ, _, _)),
+    pddl_search('gripper/p02', [], plan(_, stats(EL, _, _)), _),
     pddl_search('gripper/p02', [portfolio([[], [flaw_order(zlifo)]]), slice(10)], RP, T),
     solved(RP, T, EP, _),
     RP = plan(PP, _),
     assertion(PP =@= PZ),
-    assertion(EP =:= 2 * EZ).
+    assertion(EP > EZ),
+    assertion(EP < EZ + EL).
 
 test(portfolio_first_strategy_first) :-
     pddl_search('gripper/p02', [flaw_order(zlifo)], plan(PZ, stats(EZ, _, _)), _),
