@@ -177,18 +177,19 @@ plan(Domain, State, Goals, Plan) :-
 %     - heuristic(+H): `add` (default) or `addr`;
 %     - flaw_order(+F): `lcfr` (default) or `zlifo`;
 %     - portfolio(+Strategies): a non-empty list of option lists
-%       (weight, heuristic, flaw_order) searched in turns, each turn
-%       until a strategy has generated
-%     - slice(+N) more partial plans (default 2000).
+%       (weight, heuristic, flaw_order) searched in turns;
+%     - slice(+N): a turn of the portfolio lasts until its strategy
+%       has generated N more partial plans (default 2000).
 %
 %   See "Search" in the module header.
+%
 %   @error existence_error(module, Domain) if Domain is not loaded.
 %   @error type_error(nonneg, DB) if DB is not a non-negative integer.
 %   @error domain_error(non_negative_seconds, T) for a negative time limit.
 %   @error domain_error(weight_of_at_least_1, W), domain_error(heuristic, H),
 %   domain_error(flaw_order, F) or domain_error(non_empty_portfolio, [])
 %   for a bad strategy option; type_error(number, W) for a weight that
-%   is no number.
+%   is no number; type_error(positive_integer, N) for a bad slice.
 %   @error domain_error(fluent, Goal) if a goal is no condition of Domain.
 %   @error existence_error(preconditions, Domain:Action) if an action has
 %   no preconditions/2 clause.
