@@ -76,10 +76,12 @@ def build_parser() -> argparse.ArgumentParser:
                                 f"(default external)")
     serve.add_argument("--max-wheel-speed", type=_positive, default=None, metavar="MPS",
                        help=f"wheel-speed limit in m/s (default {fira.MAX_WHEEL_SPEED_MPS})")
-    serve.add_argument("--builtin-transport", choices=("ipc", "tcp"), default="ipc",
-                       help="how built-in teams connect: ipc, a Unix socket the server "
-                            "also binds (faster), or tcp, the team endpoint as outside "
-                            "teams do (default ipc)")
+    serve.add_argument("--builtin-transport", choices=("inproc", "ipc", "tcp"), default="inproc",
+                       help="how built-in teams play: inproc, in the server's own process "
+                            "and thread over inproc:// (fastest); ipc, as child processes "
+                            "on a Unix socket the server also binds; or tcp, as child "
+                            "processes on the team endpoint as outside teams do "
+                            "(default inproc)")
     serve.add_argument("--view", action="store_true",
                        help="show the match in a window (real time)")
     serve.add_argument("--record", metavar="FILE",

@@ -29,20 +29,15 @@ from . import field as fira
 from .match import Match
 from .protocol import (MODES, Command, ProtocolError, decode, encode, parse_command,
                        parse_hello, quick_command)
-from .teams import POLICIES, TEAM_CHOICES
+from .teams import POLICIES, TEAM_CHOICES, TeamClient
+from .zmqfast import EVENTS, POLLIN, RCVMORE, SNDMORE
+from .zmqfast import get as _get, recv as _recv, send as _send
 
 log = logging.getLogger(__name__)
 
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
-BUILTIN_TRANSPORTS = ("ipc", "tcp")
-# The lockstep loop calls pyzmq's backend with plain ints: the friendlier
-# layer above it wraps flags and options in enums (SNDMORE | flags on every
-# part of a send_multipart), which costs more than the libzmq call itself,
-# several times a frame.
-_get, _send, _recv = zmq.backend.Socket.get, zmq.backend.Socket.send, zmq.backend.Socket.recv
-_EVENTS, _POLLIN, _RCVMORE, _SNDMORE = (int(flag) for flag in (zmq.EVENTS, zmq.POLLIN,
-                                                                zmq.RCVMORE, zmq.SNDMORE))
+BUILTIN_TRANSPORTS = ("inproc", "ipc", "tcp")
 
 
 @dataclass
@@ -61,7 +56,7 @@ class ServerConfig:
     blue: str = "external"
     yellow: str = "external"
     max_wheel_speed_mps: float | None = None
-    builtin_transport: str = "ipc"    # how built-in teams connect: ipc or tcp
+    builtin_transport: str = "inproc"  # how built-in teams play: inproc, ipc or tcp
 
     def check(self) -> None:
         """Raise ValueError naming the first bad option."""
@@ -139,6 +134,8 @@ class Server:
         self.unregistered_errors: collections.Counter[str] = collections.Counter()
         self.rejected = 0
         self.builtin: list[subprocess.Popen] = []
+        self.local_teams: list[TeamClient] = []     # built-in teams over inproc://
+        self._by_identity: dict[bytes, Team] = {}
         self.wall_s = 0.0
         self._stopping = False
         self._started = False           # frame 0 has gone out
@@ -170,7 +167,14 @@ class Server:
         self.observer_endpoint = self._bind(self.pub, host, observer_port)
         self.builtin_endpoint = self.team_endpoint
         wants_builtin = any(getattr(self.config, side) in POLICIES for side in fira.SIDES)
-        if wants_builtin and self.config.builtin_transport == "ipc":
+        if wants_builtin and self.config.builtin_transport == "inproc":
+            # The built-in teams play in this process, on this thread: each
+            # is a DEALER of this context, connected over inproc:// (no
+            # I/O thread, no other process to wake), and answers a frame
+            # as soon as it is sent. Same protocol, same checks.
+            self.builtin_endpoint = f"inproc://soccersim-teams-{id(self):x}"
+            self.router.bind(self.builtin_endpoint)
+        elif wants_builtin and self.config.builtin_transport == "ipc":
             # The built-in teams are our own children on this machine: a
             # Unix socket in a private directory, bound by the same ROUTER,
             # halves the round trip of loopback TCP. Same protocol, same
@@ -186,10 +190,16 @@ class Server:
         return socket.getsockopt_string(zmq.LAST_ENDPOINT)
 
     def start_builtin_teams(self) -> None:
-        """Start the built-in teams the config names, as ZeroMQ clients."""
+        """Start the built-in teams the config names, as ZeroMQ clients: in
+        this process over inproc://, or as child processes."""
         for side in fira.SIDES:
             policy = getattr(self.config, side)
-            if policy in POLICIES:
+            if policy in POLICIES and self.config.builtin_transport == "inproc":
+                team = TeamClient(self.builtin_endpoint, side, POLICIES[policy], policy,
+                                  context=self.context)
+                team.join()
+                self.local_teams.append(team)
+            elif policy in POLICIES:
                 self.builtin.append(subprocess.Popen(
                     [sys.executable, "-m", "soccersim", "team", "--connect", self.builtin_endpoint,
                      "--side", side, "--policy", policy],
@@ -206,6 +216,9 @@ class Server:
                 process.kill()
                 process.wait()
         self.builtin = []
+        for team in self.local_teams:
+            team.close()
+        self.local_teams = []
         for sink in self.sinks:
             sink.close()
         self.sinks = []
@@ -221,7 +234,7 @@ class Server:
 
     def _send(self, identity: bytes, message: dict[str, Any] | bytes) -> None:
         payload = message if isinstance(message, bytes) else encode(message)
-        _send(self.router, identity, _SNDMORE)
+        _send(self.router, identity, SNDMORE)
         _send(self.router, payload, 0)
 
     def _reject(self, identity: bytes, error: ProtocolError) -> None:
@@ -239,10 +252,24 @@ class Server:
         self._send(identity, error.to_json())
 
     def _team_of(self, identity: bytes) -> Team | None:
-        for team in self.teams.values():
-            if team.identity == identity:
-                return team
-        return None
+        return self._by_identity.get(identity)
+
+    def _seat(self, team: Team) -> None:
+        """Give a team its side (replacing whoever held it)."""
+        holder = self.teams.get(team.side)
+        if holder is not None:
+            self._by_identity.pop(holder.identity, None)
+        self.teams[team.side] = team
+        self._by_identity[team.identity] = team
+
+    def _unseat(self, team: Team) -> None:
+        del self.teams[team.side]
+        del self._by_identity[team.identity]
+
+    def _play_local(self) -> None:
+        """Let the in-process built-in teams read and answer what they have."""
+        for team in self.local_teams:
+            team.play_queued()
 
     def _drain(self, timeout_s: float = 0.0) -> None:
         """Handle every message already queued, and those that arrive within
@@ -251,9 +278,9 @@ class Server:
         router = self.router
         deadline = time.monotonic() + timeout_s
         while True:
-            while _get(router, _EVENTS) & _POLLIN:
+            while _get(router, EVENTS) & POLLIN:
                 parts = [_recv(router)]
-                while _get(router, _RCVMORE):
+                while _get(router, RCVMORE):
                     parts.append(_recv(router))
                 self._handle(parts)
             remaining_s = deadline - time.monotonic()
@@ -309,7 +336,7 @@ class Server:
             log.info("%s (%s) is silent: %s takes the side over", hello.side, holder.name,
                      hello.name)
         team = Team(hello.side, identity, hello.name, heard_s=self.match.t_s)
-        self.teams[hello.side] = team
+        self._seat(team)
         stats = self.stats[hello.side]
         stats.name = hello.name
         stats.joins += 1
@@ -347,7 +374,7 @@ class Server:
         team = self._team_of(identity)
         if team is None:
             raise ProtocolError("not_registered", "bye from a client that holds no side")
-        del self.teams[team.side]
+        self._unseat(team)
         self.match.stop_side(team.side)
         log.info("%s (%s) left at t=%.3f s", team.side, team.name, self.match.t_s)
 
@@ -357,21 +384,31 @@ class Server:
         team.wants_field = False
 
     def _broadcast(self) -> None:
-        text = self.match.frame_json()
+        # The frame is encoded once; every team (and the observers) gets the
+        # same bytes, and the geometry is added only for who needs it.
+        match = self.match
+        text = match.frame_json()
         payload = text.encode()
         with_field = None
+        router, stats = self.router, self.stats
         for team in self.teams.values():
             if team.wants_field:
-                with_field = with_field or self.match.frame_json(with_field=True).encode()
+                with_field = with_field or match.frame_json(with_field=True).encode()
                 self._send_frame(team, with_field)
             else:
-                self._send_frame(team, payload)
-        if self.match.seq % OBSERVER_FIELD_EVERY == 0:
+                _send(router, team.identity, SNDMORE)
+                _send(router, payload, 0)
+                stats[team.side].frames_sent += 1
+        if self.local_teams:
+            self._play_local()
+        if match.seq % OBSERVER_FIELD_EVERY == 0:
             # observers cannot ask for the geometry: they get it regularly
-            with_field = with_field or self.match.frame_json(with_field=True).encode()
-            self.pub.send(with_field)
+            with_field = with_field or match.frame_json(with_field=True).encode()
+            _send(self.pub, with_field, 0)
         else:
-            self.pub.send(payload)
+            _send(self.pub, payload, 0)
+        if not self.sinks:
+            return
         for sink in list(self.sinks):
             try:
                 sink.frame(self.match, text)
@@ -398,6 +435,7 @@ class Server:
                             self.config.start_timeout_s)
                 return
             self._drain(min(remaining_s, 0.05))
+            self._play_local()
 
     def run(self) -> dict[str, Any]:
         """Play the match to its end; return the result."""

@@ -18,6 +18,7 @@ from typing import Any, Callable
 import orjson
 import zmq
 
+from . import zmqfast
 from .field import PROTOCOL_VERSION, Field
 
 log = logging.getLogger(__name__)
@@ -93,7 +94,14 @@ def command_message(seq: int, wheels: Wheels) -> dict[str, Any]:
 
 
 class TeamClient:
-    """A team that plays a policy over ZeroMQ until the match ends."""
+    """A team that plays a policy over ZeroMQ until the match ends.
+
+    `run` plays in a process (or thread) of its own, waiting for each
+    frame. `join` and `play_queued` let the server's own thread play it
+    over `inproc://`, without waiting: the server calls `play_queued`
+    right after each frame it sends, which is already queued then. Both
+    read and answer messages the same way (`_play`).
+    """
 
     def __init__(self, endpoint: str, side: str, policy: Policy, name: str,
                  context: zmq.Context | None = None) -> None:
@@ -105,56 +113,83 @@ class TeamClient:
         self.field: Field | None = None
         self.frames = 0
         self.errors: list[dict[str, Any]] = []
+        self.done = False           # the match ended for it (end frame, side taken)
+        self.socket: zmq.Socket | None = None
+
+    def join(self) -> None:
+        """Connect a DEALER to the endpoint and send `hello`."""
+        socket = self.context.socket(zmq.DEALER)
+        socket.setsockopt(zmq.LINGER, 200)
+        socket.connect(self.endpoint)
+        self.socket = socket
+        socket.send(orjson.dumps({"type": "hello", "side": self.side, "name": self.name,
+                                  "protocol": PROTOCOL_VERSION}))
+
+    def close(self) -> None:
+        """Close the socket (safe to call twice)."""
+        if self.socket is not None:
+            self.socket.close()
+            self.socket = None
 
     def run(self, welcome_timeout_s: float = 10.0, frame_timeout_s: float = 30.0) -> int:
         """Play; return the number of frames answered. Ends on the `end` frame,
         on `side_taken`, or when the simulator has said nothing for
         frame_timeout_s."""
-        socket = self.context.socket(zmq.DEALER)
-        socket.setsockopt(zmq.LINGER, 200)
+        self.join()
+        socket = self.socket
         timeout_ms = int(welcome_timeout_s * 1000)
         socket.setsockopt(zmq.RCVTIMEO, timeout_ms)
-        socket.connect(self.endpoint)
-        # EVENTS read as plain ints: pyzmq's enum wrapping costs more than
-        # reading the flag, on every frame.
-        events, pollin = int(zmq.EVENTS), int(zmq.POLLIN)
-        get = zmq.backend.Socket.get
+        recv = socket.recv
         try:
-            socket.send(orjson.dumps({"type": "hello", "side": self.side, "name": self.name,
-                                      "protocol": PROTOCOL_VERSION}))
-            while True:
+            while not self.done:
                 # A receive with a time-out waits for the frame itself: one
                 # wait a frame, no poll before it.
                 try:
-                    raw = socket.recv()
+                    raw = recv()
                 except zmq.Again:
                     log.warning("%s %s: the simulator is silent, leaving", self.side, self.name)
                     break
-                # Read all that is queued and answer only the newest frame:
-                # in real time a slow team would otherwise fall ever behind.
-                frame = None
-                while True:
-                    message = orjson.loads(raw)
-                    if message.get("type") == "frame":
-                        frame = message
-                    elif not self._note(message):
-                        return self.frames
-                    if not get(socket, events) & pollin:
-                        break
-                    raw = socket.recv()
+                self._play(raw)
                 if self.field is not None and timeout_ms != int(frame_timeout_s * 1000):
                     timeout_ms = int(frame_timeout_s * 1000)
                     socket.setsockopt(zmq.RCVTIMEO, timeout_ms)
-                if frame is None or self.field is None:
-                    continue
-                if frame["play_mode"] == "end":
-                    break
-                wheels = self.policy(frame, self.side, self.field)
-                socket.send(orjson.dumps(command_message(frame["seq"], wheels)))
-                self.frames += 1
         finally:
-            socket.close()
+            self.close()
         return self.frames
+
+    def play_queued(self) -> None:
+        """Read and answer whatever is queued for this team, without waiting
+        (an in-process team, played by the server's thread)."""
+        socket = self.socket
+        if socket is None or self.done or not zmqfast.get(socket, zmqfast.EVENTS) & zmqfast.POLLIN:
+            return
+        self._play(zmqfast.recv(socket))
+        if self.done:
+            self.close()
+
+    def _play(self, raw: bytes) -> None:
+        """Take a message and everything queued behind it; answer the newest
+        frame: in real time a slow team would otherwise fall ever behind."""
+        socket = self.socket
+        frame = None
+        while True:
+            message = orjson.loads(raw)
+            if message.get("type") == "frame":
+                frame = message
+            elif not self._note(message):
+                self.done = True
+                return
+            if not zmqfast.get(socket, zmqfast.EVENTS) & zmqfast.POLLIN:
+                break
+            raw = zmqfast.recv(socket)
+        if frame is None or self.field is None:
+            return
+        if frame["play_mode"] == "end":
+            self.done = True
+            return
+        wheels = self.policy(frame, self.side, self.field)
+        zmqfast.send(socket, orjson.dumps(command_message(frame["seq"], wheels)), 0)
+        self.frames += 1
 
     def _note(self, message: dict[str, Any]) -> bool:
         """Take in a message that is not a frame; False means leave."""
@@ -166,3 +201,4 @@ class TeamClient:
             self.errors.append(message)
             return message.get("code") != "side_taken"
         return True
+

@@ -150,7 +150,7 @@ def test_a_terminated_server_writes_its_result(served_process, tmp_path):
     assert json.loads(result_path.read_text())["interrupted"] is True
 
 
-@pytest.mark.parametrize("transport", ["tcp", "ipc"])
+@pytest.mark.parametrize("transport", ["tcp", "ipc", "inproc"])
 def test_builtin_teams_over_either_transport(served_process, tmp_path, transport):
     result_path = tmp_path / "result.json"
     # a temporary directory of the server's own, so other servers on the
@@ -165,3 +165,24 @@ def test_builtin_teams_over_either_transport(served_process, tmp_path, transport
     assert [result["teams"][side]["commands"] for side in ("blue", "yellow")] == [60, 60]
     # the private socket directory is gone with the server
     assert list(server_tmp.iterdir()) == []
+
+
+def test_inproc_teams_play_the_same_match_as_team_processes(served_process, tmp_path):
+    # In-process built-in teams are a layout, not another team: the same
+    # seed gives a byte-identical match log with teams as child processes.
+    logs = {}
+    for transport in ("inproc", "ipc"):
+        logs[transport] = tmp_path / f"{transport}.jsonl"
+        result_path = tmp_path / f"{transport}.json"
+        server = served_process("--port", "0", "--blue", "chase", "--yellow", "chase",
+                                "--duration", "3", "--seed", "5", "--frame-timeout", "5",
+                                "--builtin-transport", transport,
+                                "--log", str(logs[transport]), "--result", str(result_path))
+        assert server.wait(timeout=60) == 0
+        result = json.loads(result_path.read_text())
+        for side in ("blue", "yellow"):
+            assert result["teams"][side]["commands"] == 180
+            assert result["teams"][side]["timeouts"] == 0
+    inproc = logs["inproc"].read_bytes()
+    assert inproc.count(b"\n") == 181
+    assert inproc == logs["ipc"].read_bytes()
