@@ -30,7 +30,7 @@ from .match import Match
 from .protocol import (MODES, Command, ProtocolError, decode, encode, parse_command,
                        parse_hello, quick_command)
 from .teams import POLICIES, TEAM_CHOICES, TeamClient
-from .zmqfast import EVENTS, POLLIN, RCVMORE, SNDMORE
+from .zmqfast import EVENTS, POLLIN, SNDMORE
 from .zmqfast import get as _get, recv as _recv, send as _send
 
 log = logging.getLogger(__name__)
@@ -38,6 +38,9 @@ log = logging.getLogger(__name__)
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
 BUILTIN_TRANSPORTS = ("inproc", "ipc", "tcp")
+# RCVMORE as pyzmq's own enum member: its backend turns an int option into
+# that enum on every call, which an enum member skips.
+_RCVMORE_OPTION = zmq.SocketOption.RCVMORE
 
 
 @dataclass
@@ -279,13 +282,20 @@ class Server:
         deadline = time.monotonic() + timeout_s
         while True:
             while _get(router, EVENTS) & POLLIN:
-                parts = [_recv(router)]
-                while _get(router, RCVMORE):
-                    parts.append(_recv(router))
-                self._handle(parts)
+                self._receive_one()
             remaining_s = deadline - time.monotonic()
             if remaining_s <= 0 or not self._poller.poll(max(1, int(remaining_s * 1000 + 0.999))):
                 return
+
+    def _receive_one(self) -> None:
+        """Receive and handle one queued message."""
+        router = self.router
+        # A ROUTER always hands over the sender's identity and at least one
+        # more part; only after the second is there anything to ask.
+        parts = [_recv(router), _recv(router)]
+        while _get(router, _RCVMORE_OPTION):
+            parts.append(_recv(router))
+        self._handle(parts)
 
     def _handle(self, parts: list[bytes]) -> None:
         identity = parts[0]
@@ -460,14 +470,25 @@ class Server:
     def _await_answers(self) -> None:
         # Frame N is out; wait until each team that is not lagging has
         # answered N, each within the same per-frame time-out.
+        # Messages are handled in the order they came, one at a time, until
+        # no team is waited for: what is queued behind the last answer waits
+        # for the next frame's turn (a read of EVENTS each costs as much as
+        # the receive).
         seq = self.match.seq
         deadline = time.monotonic() + self.config.frame_timeout_s
-        self._drain()
+        router = self.router
+        waited = False
         while True:
             waiting = [team for team in self.teams.values()
                        if not team.lagging and team.newest_seq < seq]
             if not waiting:
+                if not waited:
+                    self._drain()       # no one to wait for: still take what came
                 return
+            waited = True
+            if _get(router, EVENTS) & POLLIN:
+                self._receive_one()
+                continue
             remaining_s = deadline - time.monotonic()
             if self._stopping:
                 return
@@ -478,8 +499,7 @@ class Server:
                     log.info("%s missed frame %d: not waited for until it answers",
                              team.side, seq)
                 return
-            if self._poller.poll(max(1, int(remaining_s * 1000 + 0.999))):
-                self._drain()
+            self._poller.poll(max(1, int(remaining_s * 1000 + 0.999)))
 
     def _run_realtime(self) -> None:
         match = self.match

@@ -161,9 +161,16 @@ class TeamClient:
         """Read and answer whatever is queued for this team, without waiting
         (an in-process team, played by the server's thread)."""
         socket = self.socket
-        if socket is None or self.done or not zmqfast.get(socket, zmqfast.EVENTS) & zmqfast.POLLIN:
+        if socket is None or self.done:
             return
-        self._play(zmqfast.recv(socket))
+        # Called when a frame was just sent, so a message is there: a
+        # non-blocking receive, which raises only in the rare case there
+        # is none, is cheaper than asking first (a read of EVENTS).
+        try:
+            raw = zmqfast.recv(socket, zmqfast.NOBLOCK)
+        except zmq.Again:
+            return
+        self._play(raw)
         if self.done:
             self.close()
 

@@ -12,6 +12,6 @@ import zmq
 
 get = zmq.backend.Socket.get          # get(socket, option) -> int
 send = zmq.backend.Socket.send        # send(socket, data, flags)
-recv = zmq.backend.Socket.recv        # recv(socket) -> bytes
-EVENTS, POLLIN, RCVMORE, SNDMORE = (int(flag) for flag in (zmq.EVENTS, zmq.POLLIN,
-                                                           zmq.RCVMORE, zmq.SNDMORE))
+recv = zmq.backend.Socket.recv        # recv(socket[, flags]) -> bytes
+EVENTS, POLLIN, NOBLOCK, SNDMORE = (int(flag) for flag in (zmq.EVENTS, zmq.POLLIN,
+                                                           zmq.NOBLOCK, zmq.SNDMORE))
