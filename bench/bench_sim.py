@@ -6,7 +6,11 @@ same run on the same (shared, noisy) machine, and their ratio:
 - physics: a bare pymunk space with the same bodies, shapes and joints,
   stepped with no control and no referee (the floor pymunk itself sets);
 - lockstep: a ZeroMQ ROUTER echoing the same size of message to two DEALER
-  processes (the floor of one lockstep round trip with no work in it).
+  processes (the floor of one lockstep round trip with no work in it), or,
+  for the built-in teams in the server's process (`--builtin-transport
+  inproc`, the default), to two inproc:// DEALERs in the same thread; and
+  the teams as child processes over ipc:// (the layout before inproc) in
+  the same run.
 
 Targets (issue 4): >= 20,000 physics steps/s, >= 3,000 lockstep frames/s.
 Results are recorded in bench/README.md.
@@ -98,7 +102,43 @@ while True:
 """
 
 
+def inproc_round_trips_per_s(payload_bytes: int, rounds: int = 20000) -> float:
+    """The in-process echo: one thread sends a frame's size to two DEALERs
+    over inproc://, each answers 160 bytes, the ROUTER reads both."""
+    context = zmq.Context.instance()
+    router = context.socket(zmq.ROUTER)
+    router.setsockopt(zmq.LINGER, 0)
+    router.bind("inproc://bench-sim-echo")
+    dealers = [context.socket(zmq.DEALER) for _ in range(2)]
+    try:
+        for dealer in dealers:
+            dealer.setsockopt(zmq.LINGER, 0)
+            dealer.connect("inproc://bench-sim-echo")
+            dealer.send(b"hello")
+        peers = [router.recv_multipart()[0] for _ in dealers]
+        payload = b"x" * payload_bytes
+        send, recv = zmq.backend.Socket.send, zmq.backend.Socket.recv
+        more = int(zmq.SNDMORE)
+        start = time.perf_counter()
+        for _ in range(rounds):
+            for peer in peers:
+                send(router, peer, more)
+                send(router, payload, 0)
+            for dealer in dealers:
+                send(dealer, recv(dealer)[:160], 0)
+            for _ in peers:
+                recv(router)
+                recv(router)
+        elapsed = time.perf_counter() - start
+    finally:
+        for socket in (router, *dealers):
+            socket.close()
+    return rounds / elapsed
+
+
 def zmq_round_trips_per_s(payload_bytes: int, transport: str, rounds: int = 3000) -> float:
+    if transport == "inproc":
+        return inproc_round_trips_per_s(payload_bytes)
     context = zmq.Context.instance()
     router = context.socket(zmq.ROUTER)
     router.setsockopt(zmq.LINGER, 0)
@@ -129,7 +169,9 @@ def zmq_round_trips_per_s(payload_bytes: int, transport: str, rounds: int = 3000
     return rounds / elapsed
 
 
-def lockstep_frames_per_s(transport: str) -> float:
+def lockstep_frames_per_s(transport: str) -> tuple[float, float]:
+    """Frames per second of wall time, and per second of the server
+    thread's CPU time (with inproc teams: of all the match's work)."""
     with tempfile.TemporaryDirectory() as tmp:
         result_path = Path(tmp) / "result.json"
         env = dict(os.environ, PYTHONPATH=str(ROOT / "sim"))
@@ -142,7 +184,7 @@ def lockstep_frames_per_s(transport: str) -> float:
     for side in ("blue", "yellow"):
         if result["teams"][side]["timeouts"]:
             raise RuntimeError(f"{side} missed frames: the figure would not be lockstep")
-    return result["frames_per_s"]
+    return result["frames_per_s"], result["frames"] / result["cpu_time_s"]
 
 
 def main() -> None:
@@ -159,13 +201,23 @@ def main() -> None:
           f"  ({match_fps / 60:5.0f} x real time)")
     print(f"  Match.step + frame JSON             {match_json_fps:10.0f} frames/s"
           f"  (frame of {frame_bytes} bytes)")
-    print("lockstep over ZeroMQ, two built-in chase teams as processes:")
-    for transport in ("tcp", "ipc"):
+    print("lockstep over ZeroMQ, two built-in chase teams: in the server's thread over")
+    print("inproc:// (the default), or as child processes over ipc:// or tcp://")
+    print(f"(serve --blue chase --yellow chase --duration {LOCKSTEP_S:.0f}, best of 3):")
+    figures = {}
+    for transport in ("inproc", "ipc", "tcp"):
         echo = best_of(2, lambda: zmq_round_trips_per_s(frame_bytes, transport))
-        lockstep = best_of(2, lambda: lockstep_frames_per_s(transport))
-        print(f"  {transport}: baseline ROUTER echo, 2 DEALERs {echo:10.0f} round trips/s")
-        print(f"  {transport}: serve --blue/--yellow chase    {lockstep:10.0f} frames/s"
+        runs = [lockstep_frames_per_s(transport) for _ in range(3)]
+        lockstep, per_cpu_s = max(fps for fps, _ in runs), max(cpu for _, cpu in runs)
+        figures[transport] = lockstep
+        print(f"  {transport:6s}: baseline ROUTER echo, 2 DEALERs {echo:10.0f} round trips/s")
+        print(f"  {transport:6s}: serve, frames per wall second   {lockstep:10.0f} frames/s"
               f"  ({lockstep / 60:5.0f} x real time)  ratio to echo {lockstep / echo:5.2f}")
+        print(f"  {transport:6s}: serve, frames per CPU second of the server thread"
+              f" {per_cpu_s:8.0f}")
+    print(f"  inproc / ipc (teams in-process / as processes): "
+          f"{figures['inproc'] / figures['ipc']:5.2f}")
+    print(f"  load average after the run: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     print(f"  targets: >= 20000 physics steps/s, >= 3000 lockstep frames/s")
 
 

@@ -140,6 +140,7 @@ class Server:
         self.local_teams: list[TeamClient] = []     # built-in teams over inproc://
         self._by_identity: dict[bytes, Team] = {}
         self.wall_s = 0.0
+        self.cpu_s = 0.0            # CPU time of the thread that ran the match
         self._stopping = False
         self._started = False           # frame 0 has gone out
         self._ipc_dir: str | None = None
@@ -451,12 +452,13 @@ class Server:
         """Play the match to its end; return the result."""
         self.wait_for_teams()
         self._started = True
-        start = time.monotonic()
+        start, start_cpu = time.monotonic(), time.thread_time()
         if self.config.mode == "lockstep":
             self._run_lockstep()
         else:
             self._run_realtime()
         self.wall_s = time.monotonic() - start
+        self.cpu_s = time.thread_time() - start_cpu
         return self.result()
 
     def _run_lockstep(self) -> None:
@@ -525,6 +527,7 @@ class Server:
             "sim_time_s": round(self.match.t_s, 6),
             "wall_time_s": round(self.wall_s, 6),
             "frames_per_s": round(frames / self.wall_s, 1) if self.wall_s > 0 else None,
+            "cpu_time_s": round(self.cpu_s, 6),
             "mode": self.config.mode,
             "league": self.config.league,
             "seed": self.config.seed,
