@@ -59,6 +59,13 @@ class Match:
         self._field_json = json.dumps(field.to_json(), separators=(",", ":"))
         n = field.robots_per_team
         self._first = {"blue": 0, "yellow": n}
+        # A frame's numbers in their order in the frame (ball x, y, vx, vy,
+        # then each robot's row), picked from the state in one take.
+        n_robots = self.world.n_robots
+        ball = 6 * n_robots
+        self._order = np.array([ball, ball + 1, ball + 3, ball + 4] + list(range(6 * n_robots)))
+        self._picked = np.zeros(len(self._order))
+        self._theta = self._picked[4 + 2::6]
 
     @property
     def t_s(self) -> float:
@@ -90,12 +97,13 @@ class Match:
         self.referee.after_frame(self.t_s)
 
     def _numbers(self) -> list[float]:
-        state = self.world.state
-        n = self.world.n_robots
-        robots = state[:n].copy()
-        robots[:, 2] = math.pi - np.remainder(math.pi - robots[:, 2], 2.0 * math.pi)
-        ball = state[n]
-        return [ball[0], ball[1], ball[3], ball[4]] + robots.ravel().tolist()
+        picked, theta = self._picked, self._theta
+        np.take(self.world.state.reshape(-1), self._order, out=picked)
+        # headings into (-pi, pi]: pi - ((pi - theta) mod 2 pi)
+        np.subtract(math.pi, theta, out=theta)
+        np.remainder(theta, 2.0 * math.pi, out=theta)
+        np.subtract(math.pi, theta, out=theta)
+        return picked.tolist()
 
     def frame_json(self, with_field: bool = False) -> str:
         """The frame just made, as the protocol's JSON text."""

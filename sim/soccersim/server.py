@@ -272,8 +272,9 @@ class Server:
 
     def _play_local(self) -> None:
         """Let the in-process built-in teams read and answer what they have."""
+        seq = self.match.seq
         for team in self.local_teams:
-            team.play_queued()
+            team.play_queued(seq)
 
     def _drain(self, timeout_s: float = 0.0) -> None:
         """Handle every message already queued, and those that arrive within

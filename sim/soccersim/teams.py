@@ -157,20 +157,27 @@ class TeamClient:
             self.close()
         return self.frames
 
-    def play_queued(self) -> None:
-        """Read and answer whatever is queued for this team, without waiting
-        (an in-process team, played by the server's thread)."""
+    def play_queued(self, seq: int) -> None:
+        """Read what is queued for this team, without waiting, until it has
+        answered frame `seq`, the newest sent (an in-process team, played
+        by the server's thread right after it sent that frame). Older
+        frames are read and not answered, as `run` would."""
         socket = self.socket
-        if socket is None or self.done:
-            return
-        # Called when a frame was just sent, so a message is there: a
-        # non-blocking receive, which raises only in the rare case there
-        # is none, is cheaper than asking first (a read of EVENTS).
-        try:
-            raw = zmqfast.recv(socket, zmqfast.NOBLOCK)
-        except zmq.Again:
-            return
-        self._play(raw)
+        while socket is not None and not self.done:
+            # Something is queued in the common case: a non-blocking receive,
+            # which raises only when nothing is, is cheaper than asking
+            # first (a read of EVENTS makes libzmq poll its mailbox).
+            try:
+                raw = zmqfast.recv(socket, zmqfast.NOBLOCK)
+            except zmq.Again:
+                return
+            message = orjson.loads(raw)
+            if message.get("type") != "frame":
+                if not self._note(message):
+                    self.done = True
+            elif message["seq"] >= seq:
+                self._answer(message)
+                break
         if self.done:
             self.close()
 
@@ -189,13 +196,18 @@ class TeamClient:
             if not zmqfast.get(socket, zmqfast.EVENTS) & zmqfast.POLLIN:
                 break
             raw = zmqfast.recv(socket)
-        if frame is None or self.field is None:
+        if frame is not None:
+            self._answer(frame)
+
+    def _answer(self, frame: dict[str, Any]) -> None:
+        """Send the policy's wheel speeds for a frame (none for the last)."""
+        if self.field is None:
             return
         if frame["play_mode"] == "end":
             self.done = True
             return
         wheels = self.policy(frame, self.side, self.field)
-        zmqfast.send(socket, orjson.dumps(command_message(frame["seq"], wheels)), 0)
+        zmqfast.send(self.socket, orjson.dumps(command_message(frame["seq"], wheels)), 0)
         self.frames += 1
 
     def _note(self, message: dict[str, Any]) -> bool:
