@@ -163,6 +163,8 @@ def test_builtin_teams_over_either_transport(served_process, tmp_path, transport
     assert server.wait(timeout=60) == 0
     result = json.loads(result_path.read_text())
     assert [result["teams"][side]["commands"] for side in ("blue", "yellow")] == [60, 60]
+    # the match thread's CPU time: some, and no more than the wall time it took
+    assert 0.0 < result["cpu_time_s"] <= result["wall_time_s"] + 0.02
     # the private socket directory is gone with the server
     assert list(server_tmp.iterdir()) == []
 
