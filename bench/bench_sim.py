@@ -178,6 +178,9 @@ def lockstep_frames_per_s(transport: str) -> tuple[float, float]:
         subprocess.run([sys.executable, "-m", "soccersim", "serve", "--port", "0",
                         "--blue", "chase", "--yellow", "chase", "--duration", str(LOCKSTEP_S),
                         "--builtin-transport", transport,
+                        # generous, so that a team descheduled by the others'
+                        # load is waited for: every frame answered, or no figure
+                        "--frame-timeout", "30",
                         "--quiet", "--result", str(result_path)],
                        env=env, check=True, stdout=subprocess.DEVNULL, timeout=600)
         result = json.loads(result_path.read_text())
@@ -203,7 +206,8 @@ def main() -> None:
           f"  (frame of {frame_bytes} bytes)")
     print("lockstep over ZeroMQ, two built-in chase teams: in the server's thread over")
     print("inproc:// (the default), or as child processes over ipc:// or tcp://")
-    print(f"(serve --blue chase --yellow chase --duration {LOCKSTEP_S:.0f}, best of 3):")
+    print(f"(serve --blue chase --yellow chase --duration {LOCKSTEP_S:.0f} --frame-timeout 30,"
+          f" best of 3):")
     figures = {}
     for transport in ("inproc", "ipc", "tcp"):
         echo = best_of(2, lambda: zmq_round_trips_per_s(frame_bytes, transport))
