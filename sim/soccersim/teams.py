@@ -100,7 +100,7 @@ class TeamClient:
     frame. `join` and `play_queued` let the server's own thread play it
     over `inproc://`, without waiting: the server calls `play_queued`
     right after each frame it sends, which is already queued then. Both
-    read and answer messages the same way (`_play`).
+    take other messages with `_note` and answer a frame with `_answer`.
     """
 
     def __init__(self, endpoint: str, side: str, policy: Policy, name: str,
