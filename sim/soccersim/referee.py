@@ -85,7 +85,9 @@ class Referee:
         if self.play_mode == "half_time":
             self.half = 2
             self._start_place_kick("kickoff", "yellow")
-        ball_x, ball_y = self.world.state[self.world.n_robots, 0:2]
+        # as Python floats (the same values): numpy scalars are several
+        # times slower in the arithmetic and comparisons below
+        ball_x, ball_y = self.world.state[self.world.n_robots, 0:2].tolist()
         if self.play_mode in ("kickoff", "free_ball"):
             moved = math.hypot(ball_x - self._kick_spot[0], ball_y - self._kick_spot[1])
             if moved > fira.KICK_MOVE_M or t_s - self._kick_t_s >= fira.KICK_MAX_S - 1e-9:
