@@ -18,6 +18,7 @@ Results are recorded in bench/README.md.
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import shutil
@@ -102,18 +103,24 @@ while True:
 """
 
 
+_ECHO_NUMBERS = itertools.count()
+
+
 def inproc_round_trips_per_s(payload_bytes: int, rounds: int = 20000) -> float:
     """The in-process echo: one thread sends a frame's size to two DEALERs
     over inproc://, each answers 160 bytes, the ROUTER reads both."""
     context = zmq.Context.instance()
     router = context.socket(zmq.ROUTER)
     router.setsockopt(zmq.LINGER, 0)
-    router.bind("inproc://bench-sim-echo")
+    # an endpoint of its own each time: a closed socket's inproc name is
+    # released only when libzmq's reaper gets to it
+    endpoint = f"inproc://bench-sim-echo-{next(_ECHO_NUMBERS)}"
+    router.bind(endpoint)
     dealers = [context.socket(zmq.DEALER) for _ in range(2)]
     try:
         for dealer in dealers:
             dealer.setsockopt(zmq.LINGER, 0)
-            dealer.connect("inproc://bench-sim-echo")
+            dealer.connect(endpoint)
             dealer.send(b"hello")
         peers = [router.recv_multipart()[0] for _ in dealers]
         payload = b"x" * payload_bytes
