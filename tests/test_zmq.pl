@@ -383,12 +383,42 @@ test(socket_cycles_in_one_context_leak_no_fds) :-
     fd_check(socket_cycles(2000)).
 
 socket_cycles(N) :-
+    open_fds(Fds0),
+    length(Fds0, Open0),
     zmq_context(Ctx),
-    forall(between(1, N, _),
+    forall(between(1, N, I),
            ( socket_pair(Ctx, tcp, pair, pair, A, B),
              zmq_close(B),
-             zmq_close(A) )),
+             zmq_close(A),
+             (   I mod 100 =:= 0
+             ->  reaped(Open0 + 50, 10.0)
+             ;   true
+             ) )),
     zmq_context_close(Ctx).
+
+%   reaped(+Bound, +Seconds): wait until at most Bound descriptors are
+%   open.  zmq_close/1 hands a socket to libzmq's reaper thread, which
+%   frees it (and its descriptors) later; a context holds at most 1023
+%   sockets, closed ones included until reaped, so on a loaded machine
+%   2000 quick cycles can outrun the reaper and make zmq_socket fail
+%   with EMFILE.  Pacing the cycles keeps the test about leaks, which
+%   fd_check/1 still decides once the context is closed.
+reaped(Bound, Seconds) :-
+    get_time(T0),
+    Deadline is T0 + Seconds,
+    reaped_by(Bound, Deadline).
+
+reaped_by(Bound, Deadline) :-
+    open_fds(Fds),
+    length(Fds, Open),
+    (   Open =< Bound
+    ->  true
+    ;   get_time(Now),
+        Now > Deadline
+    ->  true
+    ;   sleep(0.01),
+        reaped_by(Bound, Deadline)
+    ).
 
 test(garbage_collected_handles_are_released) :-
     fd_check(forall(between(1, 50, _),
