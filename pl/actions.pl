@@ -4,6 +4,7 @@
             approach_ball/5,            % +World, +Robot, +Target, +Options, -Wheels
             shot_target/3,              % +World, +Robot, -Point
             ball_lead/3,                % +World, +Robot, -Point
+            ball_intercept/3,           % +World, +Robot, -Point
             max_speed/1,                % -MetresPerSecond
             normalize_angle/2           % +Angle0, -Angle
           ]).
@@ -87,31 +88,29 @@ intention_wheels(move(_, _, To), World, Robot, W) :-
     ;   ball_at_hand(BX, BY, RX, RY)
     ->  % the ball came to a player on its way: take the chance to clear
         % or shoot it rather than let it roll past
-        intention_wheels(shoot(_), World, Robot, W)
+        planned_shot(World, Robot, W)
     ;   drive_to(World, Robot, point(X, Y), [slow_radius(0.05)], W)
     ).
 intention_wheels(grab(_, _, _), World, Robot, W) :-
     !,
-    shot_target(World, Robot, T),
-    max_speed(V),
-    approach_ball(World, Robot, T, [speed(V)], W).
+    planned_shot(World, Robot, W).
 intention_wheels(carry(_, _, _), World, Robot, W) :-
     !,
     % the dribble goes through the ball at the goal mouth's clearest
     % point all the way: a detour to the planned shooting cell gives the
     % opponents time to close in
-    intention_wheels(shoot(_), World, Robot, W).
+    planned_shot(World, Robot, W).
 intention_wheels(kick(_, _, goal), World, Robot, W) :-
     !,
-    intention_wheels(shoot(_), World, Robot, W).
+    planned_shot(World, Robot, W).
 intention_wheels(pass(_, _, Mate), World, Robot, W) :-
     !,
     (   team_robot(World, Mate, robot(_, _, MX, MY, _, MVX, MVY, _))
     ->  PX is MX + 0.3*MVX,
         PY is MY + 0.3*MVY,
         max_speed(V),
-        approach_ball(World, Robot, point(PX, PY), [speed(V)], W)
-    ;   intention_wheels(shoot(_), World, Robot, W)
+        approach_ball(World, Robot, point(PX, PY), [speed(V), intercept(true)], W)
+    ;   planned_shot(World, Robot, W)
     ).
 intention_wheels(block(_, Cell), World, Robot, W) :-
     !,
@@ -119,7 +118,7 @@ intention_wheels(block(_, Cell), World, Robot, W) :-
     Robot = robot(_, _, RX, RY, _, _, _, _),
     (   ball_at_hand(BX, BY, RX, RY)
     ->  % the ball comes to the blocker: clear it up field
-        intention_wheels(shoot(_), World, Robot, W)
+        planned_shot(World, Robot, W)
     ;   cell_center(Cell, X, Y),
         intention_wheels(goto_facing(_, X, Y, BX, BY), World, Robot, W)
     ).
@@ -146,6 +145,15 @@ intention_wheels(stop(_), _, _, wheels(0.0, 0.0)) :-
     !.
 intention_wheels(I, _, _, _) :-
     domain_error(intention, I).
+
+%   The planner's actions on the ball (grab, carry, kick) go through
+%   it at the clearest point of the goal mouth, meeting a ball that
+%   comes at the robot where their paths cross (approach_ball/5's
+%   intercept(true)) rather than backing away before it.
+planned_shot(World, Robot, W) :-
+    shot_target(World, Robot, T),
+    max_speed(V),
+    approach_ball(World, Robot, T, [speed(V), intercept(true)], W).
 
 %   The ball is near enough in front of a robot (on its side towards
 %   the opponent goal) for it to go through the ball at the goal.
@@ -251,13 +259,18 @@ avoid_obstacles(World, Name, X, Y, TX, TY, AX, AY) :-
 %   Wheel speeds that bring Robot behind the ball on the line from
 %   Target = point(X, Y) through the ball and then push the ball towards
 %   Target at speed(V) (option; default the limit). A robot on the wrong
-%   side of the ball goes around it rather than through it.
+%   side of the ball goes around it rather than through it. Where the
+%   ball will be is ball_lead/3's guess, or with intercept(true)
+%   ball_intercept/3's.
 
 approach_ball(World, Robot, point(GX, GY), Options, Wheels) :-
     Robot = robot(_, _, X, Y, Th, _, _, _),
     max_speed(VMax),
     option(speed(Speed), Options, VMax),
-    ball_lead(World, Robot, point(PX, PY)),
+    (   option(intercept(true), Options)
+    ->  ball_intercept(World, Robot, point(PX, PY))
+    ;   ball_lead(World, Robot, point(PX, PY))
+    ),
     DGX is GX - PX,
     DGY is GY - PY,
     DG is sqrt(DGX*DGX + DGY*DGY),
@@ -279,13 +292,21 @@ approach_ball(World, Robot, point(GX, GY), Options, Wheels) :-
                  [speed(Speed), reverse(false), avoid(false),
                   slow_radius(0.0)], Wheels)
     ;   Along > -0.06
-    ->  % beside or ahead of the ball: go around it on the near side
+    ->  % beside or ahead of the ball: go around it on the near side;
+        % from in front of it, first step aside at the distance it is
+        % at, so the way round never cuts through the ball (which would
+        % push it back, towards the own goal)
         (   Lat >= 0
         ->  S = 1.0
         ;   S = -1.0
         ),
-        WX is PX - UX*0.10 - UY*S*0.11,
-        WY is PY - UY*0.10 + UX*S*0.11,
+        (   abs(Lat) < 0.12
+        ->  Ahead is max(0.0, Along),
+            WX is PX + UX*Ahead - UY*S*0.16,
+            WY is PY + UY*Ahead + UX*S*0.16
+        ;   WX is PX - UX*0.10 - UY*S*0.12,
+            WY is PY - UY*0.10 + UX*S*0.12
+        ),
         drive_to(World, Robot, point(WX, WY),
                  [slow_radius(0.0), avoid(false)], Wheels)
     ;   % behind but off the line: aim at a point on the line, further
@@ -310,6 +331,46 @@ ball_lead(World, robot(_, _, X, Y, _, _, _, _), point(PX, PY)) :-
     PX0 is BX + VX*T,
     PY0 is BY + VY*T,
     clamp_to_field(PX0, PY0, PX, PY).
+
+%!  ball_intercept(+World, +Robot, -Point) is det.
+%
+%   Where Robot meets the ball: the first point of the ball's path
+%   (its velocity extended, at most half a second ahead) that the robot
+%   reaches as soon as the ball at a typical speed of 0.9 m/s, kept
+%   inside the field. Unlike ball_lead/3, a ball rolling at the robot is
+%   met in front of it, not chased back towards the robot's own goal.
+
+ball_intercept(World, robot(_, _, X, Y, _, _, _, _), point(PX, PY)) :-
+    World.ball = ball(BX, BY, VX, VY),
+    S = 0.9,
+    DX is BX - X,
+    DY is BY - Y,
+    % |D + V t| = S t: A t^2 + 2 B t + C = 0
+    A is VX*VX + VY*VY - S*S,
+    B is DX*VX + DY*VY,
+    C is DX*DX + DY*DY,
+    Disc is B*B - A*C,
+    (   abs(A) > 1.0e-6,
+        Disc >= 0.0,
+        Sq is sqrt(Disc),
+        T1 is (-B - Sq)/A,
+        T2 is (-B + Sq)/A,
+        smallest_positive(T1, T2, T0)
+    ->  T is min(0.5, T0)
+    ;   T is min(0.5, sqrt(C)/S)
+    ),
+    PX0 is BX + VX*T,
+    PY0 is BY + VY*T,
+    clamp_to_field(PX0, PY0, PX, PY).
+
+smallest_positive(T1, T2, T) :-
+    (   T1 > 0.0, T2 > 0.0
+    ->  T is min(T1, T2)
+    ;   T1 > 0.0
+    ->  T = T1
+    ;   T2 > 0.0,
+        T = T2
+    ).
 
 %!  shot_target(+World, +Robot, -Point) is det.
 %

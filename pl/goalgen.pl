@@ -9,7 +9,8 @@
 :- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 :- use_module(library(lists), [member/2, append/2]).
 :- use_module(library(apply), [maplist/3, exclude/3]).
-:- use_module(field_grid, [grid_size/2, cell_in_own_field/1, cell_distance/3,
+:- use_module(field_grid, [grid_size/2, cell_size/2, field_geometry/2,
+                           cell_in_own_field/1, cell_distance/3,
                            centro_arco_propio/2]).
 :- use_module(perceptions, [get_perceptions/1]).
 
@@ -95,17 +96,19 @@ desire(chaser, Beliefs, Name, BallCell, Goal) :-
         Goal = waiting_at(Name, Cell)
     ;   Goal = carrying(Name, ball)
     ).
-desire(defender(K), Beliefs, Name, BallCell, waiting_at(Name, Cell)) :-
+desire(defender(K), _, Name, BallCell, waiting_at(Name, Cell)) :-
     !,
-    (   cell_in_own_field(BallCell),
-        \+ behind_ball(Beliefs, Name),
-        K >= 1
-    ->  centro_arco_propio(Cell, _)
-    ;   cell_in_own_field(BallCell)
-    ->  block_cell(BallCell, 0.35, Cell0),
-        spread(K, Cell0, Cell)
+    (   cell_in_own_field(BallCell)
+    ->  (   K =:= 0
+        ->  block_cell(BallCell, 0.5, Cell)
+        ;   % the paper's Example 1: back to the own goal centre, here
+            % the edge of the penalty area on the line of the shot (the
+            % goal area is the goalkeeper's), beside the first defender
+            block_cell(BallCell, 0.0, Cell0),
+            spread(K, BallCell, Cell0, Cell)
+        )
     ;   block_cell(BallCell, 0.45, Cell0),
-        spread(K, Cell0, Cell)
+        spread(K, BallCell, Cell0, Cell)
     ).
 desire(support, _, Name, BallCell, waiting_at(Name, Cell)) :-
     backing_cell(BallCell, Cell).
@@ -125,23 +128,41 @@ behind_ball(Beliefs, Name) :-
 %   A cell two columns goal-side of the ball, on its way back to the
 %   own goal centre.
 retreat_cell(cell(BC, BR), cell(C, R)) :-
-    centro_arco_propio(cell(_, GR), _),
-    C is max(1, BC - 2),
+    centro_arco_propio(cell(GC, GR), _),
+    C is max(GC, BC - 2),
     R is BR + sign(GR - BR)*min(1, abs(GR - BR)).
 
-%   The cell at fraction F of the way from the own goal centre to the
-%   ball: where a defender stands in the line of a shot.
+%   The cell at fraction F of the way from the edge of the own penalty
+%   area in front of the goal centre to the ball: where a defender
+%   stands in the line of a shot, never inside the penalty area, which
+%   is the goalkeeper's (players crowding the goal mouth turn shots
+%   into own goals).
 block_cell(cell(BC, BR), F, cell(C, R)) :-
-    centro_arco_propio(cell(GC, GR), _),
-    C is max(GC + 1, round(GC + (BC - GC)*F)),
-    R is round(GR + (BR - GR)*F).
+    centro_arco_propio(cell(_, GR), _),
+    penalty_edge_column(PC),
+    C is max(PC, round(PC + (BC - PC)*F)),
+    R is round(GR + (BR - GR)*min(1.0, (C - 0.5)/max(0.5, BC - 0.5))).
 
-%   Two defenders on the same line stand apart.
-spread(K, cell(C, R0), cell(C, R)) :-
+%   The column of cells just outside the own penalty area.
+penalty_edge_column(C) :-
+    (   field_geometry(penalty_area_depth_m, D0)
+    ->  D = D0
+    ;   D = 0.35
+    ),
+    cell_size(CW, _),
+    C is floor(D/CW) + 1.
+
+%   Defenders after the first stand three rows apart from it, on the
+%   side away from the ball, where a cross or a rebound goes.
+spread(K, cell(_, BR), cell(C, R0), cell(C, R)) :-
     grid_size(_, Rows),
     (   K =:= 0
     ->  R = R0
-    ;   R1 is R0 + 3*(K mod 2)*2 - 3,
+    ;   Mid is (Rows + 1) // 2,
+        (   BR > Mid
+        ->  R1 is R0 - 3
+        ;   R1 is R0 + 3
+        ),
         R is max(1, min(Rows, R1))
     ).
 
@@ -151,7 +172,8 @@ spread(K, cell(C, R0), cell(C, R)) :-
 backing_cell(cell(BC, BR), cell(C, R)) :-
     grid_size(_, Rows),
     Mid is (Rows + 1) // 2,
-    C is max(1, BC - 1),
+    centro_arco_propio(cell(GC, _), _),
+    C is max(GC, BC - 1),
     R is BR + sign(BR - Mid)*min(2, abs(BR - Mid)).
 
 %   In front of the opponent goal on the side away from the ball: where

@@ -55,6 +55,30 @@ test(goes_around_a_ball_it_is_in_front_of) :-
     execute_action(grab(kula, cell(20, 12), cell(19, 12)), W, wheels(L, R)),
     assertion(L \=@= R).
 
+test(meets_a_ball_rolling_at_it) :-
+    % the ball rolls at the robot from the opponent's side: the planned
+    % grab drives forward to meet it, not back before it
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.5, 0.0, -1.0, 0.0), [], W),
+    execute_action(grab(kula, cell(20, 12), cell(19, 12)), W, wheels(L, R)),
+    assertion(L > 0.3),
+    assertion(R > 0.3),
+    ball_intercept(W, robot(kula, 2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), point(PX, PY)),
+    assertion(abs(PX - 0.9*0.5/1.9) < 1.0e-6),   % met after 0.5/1.9 s
+    assertion(abs(PY) < 1.0e-9).
+
+test(intercept_of_a_still_ball_is_the_ball) :-
+    world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.3, 0.2, 0.0, 0.0), [], W),
+    ball_intercept(W, robot(kula, 2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), P),
+    assertion(P == point(0.3, 0.2)).
+
+test(steps_aside_from_in_front_of_the_ball) :-
+    % robot just in front of the ball on the line to the goal, facing its
+    % own goal: it must turn aside, not drive straight back through the
+    % ball towards its own goal
+    world(robot(kula, 2, 0.6, 0.0, 3.14159), ball(0.5, 0.0, 0.0, 0.0), [], W),
+    execute_action(shoot(kula), W, wheels(L, R)),
+    assertion(abs(L - R) > 0.1).
+
 test(steers_around_an_opponent_in_the_way) :-
     world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.9, 0.5, 0.0, 0.0),
           [robot(opp(0), 0, 0.2, 0.01, 0.0, 0.0, 0.0, 0.0)], W),

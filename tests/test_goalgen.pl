@@ -14,12 +14,27 @@ test(example1_behind_ball_in_own_field) :-
     assertion(G == carrying(epu, ball)).
 
 % Example 1, ball in the own field, player not behind it: a defender goes
-% to the own goal centre.
+% back to the own goal centre, here the edge of the penalty area (the
+% goal area and the penalty area are the goalkeeper's), beside the line
+% of the shot on the side away from the ball.
 test(example1_not_behind_defender_to_own_goal_centre) :-
     B = [waiting_at(ball, cell(8, 10)), waiting_at(kula, cell(11, 4))],
     desire_for_player(B, kula, defender(1), G),
-    centro_arco_propio(C, _),
-    assertion(G == waiting_at(kula, C)).
+    assertion(G == waiting_at(kula, cell(5, 14))).
+
+% A ball deep in the own penalty area: the defenders stay at its edge
+% and the chaser outside the goal area, so they do not crowd the goal
+% mouth and turn a shot into an own goal.
+test(no_crowding_of_the_goal_mouth) :-
+    B = [waiting_at(ball, cell(2, 11)), waiting_at(epu, cell(6, 12)),
+         waiting_at(kula, cell(7, 15)), waiting_at(meli, cell(9, 10))],
+    desire_for_player(B, epu, defender(0), waiting_at(epu, cell(C0, _))),
+    desire_for_player(B, kula, defender(1), waiting_at(kula, cell(C1, _))),
+    desire_for_player(B, meli, chaser, waiting_at(meli, cell(C2, _))),
+    assertion(C0 == 5),
+    assertion(C1 == 5),
+    centro_arco_propio(cell(GC, _), _),
+    assertion(C2 == GC).
 
 % The chaser not behind the ball gets goal-side of it first.
 test(chaser_not_behind_gets_behind_first) :-
