@@ -36,6 +36,14 @@ The navigation primitives:
       then push through it: carrying, dribbling and kicking are this
       primitive with more or less speed.
 
+The planner's actions on the ball (grab, carry, kick, and a ball that
+comes to a player on a move or holding a cell) are executed with more
+care than the reactive behaviours, which keep the baseline's aim at
+where the ball will be after the trip (ball_lead/3): they go for the point where the robot meets the ball on its
+path (ball_intercept/3), so a ball rolling at the player is met, not
+backed away from; and a ball against a side wall, with no room behind
+it to push it at the goal, is pushed along the wall.
+
 No input gives an arithmetic error: every division is by a constant or
 by a distance checked to be positive, and the speeds are scaled, never
 divided, to stay within the wheel limit (the original divided by zero
@@ -153,7 +161,7 @@ intention_wheels(I, _, _, _) :-
 planned_shot(World, Robot, W) :-
     shot_target(World, Robot, T),
     max_speed(V),
-    approach_ball(World, Robot, T, [speed(V), intercept(true)], W).
+    approach_ball(World, Robot, T, [speed(V), intercept(true), along_walls(true)], W).
 
 %   The ball is near enough in front of a robot (on its side towards
 %   the opponent goal) for it to go through the ball at the goal.
@@ -275,8 +283,12 @@ approach_ball(World, Robot, point(GX, GY), Options, Wheels) :-
     DGY is GY - PY,
     DG is sqrt(DGX*DGX + DGY*DGY),
     (   DG > 0.01
-    ->  UX is DGX/DG, UY is DGY/DG
-    ;   UX = 1.0, UY = 0.0
+    ->  UX0 is DGX/DG, UY0 is DGY/DG
+    ;   UX0 = 1.0, UY0 = 0.0
+    ),
+    (   option(along_walls(true), Options)
+    ->  wall_direction(PX, PY, UX0, UY0, UX, UY)
+    ;   UX = UX0, UY = UY0
     ),
     Along is (X - PX)*UX + (Y - PY)*UY,
     Lat is -(X - PX)*UY + (Y - PY)*UX,
@@ -316,6 +328,32 @@ approach_ball(World, Robot, point(GX, GY), Options, Wheels) :-
         BY is PY - UY*Back,
         drive_to(World, Robot, point(BX, BY),
                  [slow_radius(0.0), reverse(false)], Wheels)
+    ).
+
+%   A ball against a wall cannot be pushed away from it: there is no
+%   room behind it. The push goes along the wall instead, towards the
+%   opponent's end along a side wall, away from the own goal along the
+%   own end wall.
+wall_direction(PX, PY, UX0, UY0, UX, UY) :-
+    geo(length, 2.2, L),
+    geo(width, 1.8, Wd),
+    Room = 0.05,
+    Back = 0.09,
+    (   abs(PY - UY0*Back) > Wd/2 - Room,
+        PX < L/2 - 0.15                % in a far corner, only the goal's way
+    ->  (   UX0 >= 0.0
+        ->  UX = 1.0
+        ;   UX = -1.0
+        ),
+        UY = 0.0
+    ;   PX - UX0*Back < -L/2 + Room
+    ->  UX = 0.0,
+        (   PY >= 0.0
+        ->  UY = 1.0
+        ;   UY = -1.0
+        )
+    ;   UX = UX0,
+        UY = UY0
     ).
 
 %!  ball_lead(+World, +Robot, -Point) is det.

@@ -42,13 +42,17 @@ Two levels:
         - chaser carrying the ball: in_goal(ball) (carry it into
           shooting range and kick);
         - chaser, ball in the opponent field: carrying(Name, ball);
-        - defender, ball in the own field and not behind it: the
-          paper's waiting_at(Name, Cell) at the own goal centre (K = 1)
-          or on the line from the ball to the goal, blocking the shot
-          (K = 0); ball in the opponent field: cover cells on that line
-          near the centre;
-        - support: waiting_at(Name, Cell) a few cells behind the ball,
-          where the ball comes back when the chaser loses it;
+        - defender, ball in the own field: waiting_at(Name, Cell) on
+          the line from the ball to the own goal centre, half way out
+          (K = 0), or, the paper's Example 1, back at the own goal
+          centre (K >= 1), which here is the edge of the penalty area
+          beside that line on the side away from the ball: the goal
+          area and the penalty area are the goalkeeper's, and players
+          crowding the goal mouth turn shots into own goals; ball in
+          the opponent field: cover cells on that line near the centre;
+        - support: waiting_at(Name, Cell) a cell behind the ball,
+          where the ball comes back when the chaser loses it (never
+          inside the own goal area, nor is the chaser sent there);
         - striker: waiting_at(Name, Cell) in front of the opponent goal
           on the side away from the ball, for the rebound.
 */

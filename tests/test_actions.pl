@@ -79,6 +79,16 @@ test(steps_aside_from_in_front_of_the_ball) :-
     execute_action(shoot(kula), W, wheels(L, R)),
     assertion(abs(L - R) > 0.1).
 
+test(pushes_a_ball_against_the_side_wall_along_it) :-
+    % the ball lies against the side wall: there is no room between it
+    % and the wall to push it at the goal, so the planned kick drives
+    % along the wall through it
+    world(robot(kula, 2, 0.3, 0.84, 0.0), ball(0.4, 0.855, 0.0, 0.0), [], W),
+    execute_action(kick(kula, cell(20, 23), goal), W, wheels(L, R)),
+    assertion(L > 0.5),
+    assertion(R > 0.5),
+    assertion(abs(L - R) < 0.3).
+
 test(steers_around_an_opponent_in_the_way) :-
     world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.9, 0.5, 0.0, 0.0),
           [robot(opp(0), 0, 0.2, 0.01, 0.0, 0.0, 0.0, 0.0)], W),
