@@ -147,14 +147,16 @@ block_cell(cell(BC, BR), F, cell(C, R)) :-
     C is max(PC, round(PC + (BC - PC)*F)),
     R is round(GR + (BR - GR)*min(1.0, (C - 0.5)/max(0.5, BC - 0.5))).
 
-%   The column of cells just outside the own penalty area.
+%   The column of cells just outside the own penalty area, and never
+%   inside the goal area (in the small league both are as deep).
 penalty_edge_column(C) :-
     (   field_geometry(penalty_area_depth_m, D0)
     ->  D = D0
     ;   D = 0.35
     ),
     cell_size(CW, _),
-    C is floor(D/CW) + 1.
+    centro_arco_propio(cell(GC, _), _),
+    C is max(GC, floor(D/CW) + 1).
 
 %   Defenders after the first stand three rows apart from it, on the
 %   side away from the ball, where a cross or a rebound goes.

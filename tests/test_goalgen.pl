@@ -121,4 +121,18 @@ test(get_desire_uses_the_threads_beliefs) :-
     get_desire_for_player(epu, chaser, G),
     assertion(G == carrying(epu, ball)).
 
+% The small league's penalty area is no deeper than its goal area: the
+% defenders still stand outside the goal area.
+test(small_league_defenders_outside_the_goal_area,
+     [ setup(field_grid_configure(_{league:small, length_m:1.5, width_m:1.3,
+                                    penalty_area_depth_m:0.15,
+                                    goal_area_depth_m:0.15})),
+       cleanup(field_grid_configure(_{length_m:2.2, width_m:1.8}))
+     ]) :-
+    B = [waiting_at(ball, cell(2, 8)), waiting_at(epu, cell(6, 9))],
+    desire_for_player(B, epu, defender(0), waiting_at(epu, cell(C, _))),
+    centro_arco_propio(cell(GC, _), _),
+    assertion(C == GC),
+    assertion(GC == 3).
+
 :- end_tests(goalgen).
