@@ -10,7 +10,13 @@ frame-to-command latency p50/p99, and sim seconds played per wall second.
 
 A benchmark, not a test: bench/README.md records its figures. The
 environment variables CPOP_BENCH_MATCHES (default 20) and
-CPOP_BENCH_DURATION_S (default 60) shorten it.
+CPOP_BENCH_DURATION_S (default 60) shorten it; CPOP_BENCH_FIRST_SEED
+(default 1) plays another series of seeds (FIRST_SEED.. FIRST_SEED +
+MATCHES - 1), to check that a change does not only suit seeds 1..20;
+CPOP_BENCH_JOBS (default 1) plays that many matches at once: the
+outcome of a lockstep match with synchronous teams depends on its seed
+alone, so only the timings change with it (they are then of a loaded
+machine).
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -89,15 +96,22 @@ def row(name: str, t: Tally) -> str:
 def main() -> int:
     matches = int(os.environ.get("CPOP_BENCH_MATCHES", "20"))
     duration_s = float(os.environ.get("CPOP_BENCH_DURATION_S", "60"))
+    first_seed = int(os.environ.get("CPOP_BENCH_FIRST_SEED", "1"))
+    jobs = int(os.environ.get("CPOP_BENCH_JOBS", "1"))
+    seeds = range(first_seed, first_seed + matches)
     series = {"deliberative vs reactive": ("deliberative", "reactive"),
               "reactive vs reactive": ("reactive", "reactive")}
     tallies = {}
     for name, (blue, yellow) in series.items():
         tally = Tally()
-        for seed in range(1, matches + 1):
-            tally.add(play(blue, yellow, seed, duration_s, sync=True))
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            results = pool.map(lambda seed, b=blue, y=yellow:
+                               play(b, y, seed, duration_s, sync=True), seeds)
+            for result in results:
+                tally.add(result)
         tallies[name] = tally
-    print(f"{matches} matches of {duration_s:.0f} s each, lockstep, synchronous teams")
+    print(f"{matches} matches of {duration_s:.0f} s each (seeds {seeds.start}..{seeds.stop - 1}), "
+          f"lockstep, synchronous teams, {jobs} at a time")
     print(f"{'blue vs yellow':<28} {'wins':>4} {'draws':>5} {'losses':>6} "
           f"{'goals':>9} {'diff':>5} {'won':>7}  {'sim/wall':>7}")
     for name, tally in tallies.items():
