@@ -27,17 +27,19 @@
 :- use_module(reactive, [reactive_action/4, role/3]).
 :- use_module(actions, [execute_action/3]).
 :- use_module(representation, [intention_achieved/2]).
-:- use_module(deliberation, [deliberation_start/3, deliberation_post/6,
-                             deliberation_actions/5, deliberation_add_goal/3,
-                             deliberation_plan/3, deliberation_stop/1,
-                             deliberation_status/2, percentiles/3]).
+:- use_module(representation, [situation_waypoints/4, set_waypoints/2]).
+:- use_module(agent, [planner_start/3, planner_post/3, planner_answers/4,
+                      planner_take_answers/2, planner_add_goals/2, planner_current_plan/2,
+                      planner_status/2, planner_cycle_times/2, planner_stop/1,
+                      current_planner/1, percentiles/3,
+                      thread_nice/1, set_thread_nice/1]).
 
 /** <module> The soccer team process
 
 A team is one controller thread that owns the team's ZeroMQ socket (a
 DEALER connected to the simulator's ROUTER, docs/protocol.md) and answers
 every frame, and, for the deliberative strategy, one continuous-POP
-planner thread per field player (deliberation.pl over agent.pl).
+planner thread per field player (agent.pl), named Side-Robot.
 
 Each frame the controller (the paper's agent cycle):
 
@@ -64,7 +66,11 @@ so the same seed gives the same match.
 
 A simulator that goes silent is greeted again with `hello` every 0.6 s,
 so a restarted simulator gets the team back within a second; ZeroMQ
-reconnects the socket by itself.
+reconnects the socket by itself. The simulator answers a hello with the
+current frame again; a frame with the sequence number just answered
+gets the same command again, not a second decision (which would step
+the planners and intentions twice and make a lockstep match depend on
+the machine's load).
 
 team_run/2 runs a team in the calling thread until the match ends
 (`bin/cpop team`); team_start/2 runs it in the background, for the top
@@ -90,10 +96,21 @@ work while the match runs.
 %     - sync(+Bool): synchronous mode (default false);
 %     - max_nodes(+N), depth(+DB): the planners' search budget per
 %       repair and depth bound (defaults 400 and 8);
+%     - planner_nice(+N): the planner threads' OS nice value (default
+%       10 when asynchronous: the controller thread, at the process's
+%       own priority, then never waits for a core its planners hold;
+%       unchanged when synchronous, where the controller waits for
+%       them anyway);
+%     - controller_nice(+N): the controller thread's OS nice value
+%       (default unchanged). A negative N puts the controller ahead of
+%       the other processes of the machine, as a real-time control loop
+%       is; it needs the privilege (CAP_SYS_NICE), and without it a
+%       warning says so and the team plays on at its own priority;
 %     - exit_at_end(+Bool): stop when the match ends (default false
 %       here, true for team_run/2).
 %
 %   @error permission_error(start, team, Side) when Side already runs.
+%   @error type_error(between(-20, 19), N) for a nice value out of range.
 %   @error domain_error(side, Side), domain_error(strategy, S).
 
 team_start(Side, Options) :-
@@ -124,7 +141,12 @@ check_options(Side, Options) :-
     (   memberchk(S, [deliberative, reactive])
     ->  true
     ;   domain_error(strategy, S)
-    ).
+    ),
+    forall(( member(O, Options),
+             O =.. [Key, N],
+             memberchk(Key, [planner_nice, controller_nice])
+           ),
+           must_be(between(-20, 19), N)).
 
 team_main(Side, Options) :-
     catch(team_run(Side, Options), E,
@@ -194,14 +216,17 @@ team_status(Side) :-
 %   Give Robot's planner Goal (a fluent of the soccer domain, e.g.
 %   waiting_at(kula, cell(10, 12))), kept before goalgen's desires until
 %   achieved: the paper's future work, goals given by the programmer
-%   while the agent runs.
+%   while the agent runs. The planner is posted the next frame, whether
+%   or not its perception has changed.
 %
 %   @error existence_error(planner, Robot) when no running team has a
 %   planner for Robot.
 
 add_goal(Robot, Goal) :-
     robot_team(Robot, Side),
-    deliberation_add_goal(Side, Robot, Goal).
+    planner_add_goals(Side-Robot, [Goal]),
+    controller(Side, Id),
+    thread_send_message(Id, control(repost(Robot))).
 
 %!  current_plan(+Robot, -Plan) is det.
 %
@@ -212,11 +237,12 @@ add_goal(Robot, Goal) :-
 
 current_plan(Robot, Plan) :-
     robot_team(Robot, Side),
-    deliberation_plan(Side, Robot, Plan).
+    planner_current_plan(Side-Robot, Plan).
 
 robot_team(Robot, Side) :-
     (   running(Side, _, Options),
-        option(strategy(deliberative), Options, deliberative)
+        option(strategy(deliberative), Options, deliberative),
+        current_planner(Side-Robot)
     ->  true
     ;   existence_error(planner, Robot)
     ).
@@ -263,12 +289,20 @@ close_team_socket(Ctx, Socket) :-
 
 run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
     option(sync(Sync), Options, false),
+    (   option(controller_nice(Nice), Options)
+    ->  catch(set_thread_nice(Nice), E,
+              print_message(warning, E))
+    ;   true
+    ),
     empty_memory(Memory),
     get_time(Now),
     empty_stats(Stats0),
+    retractall(latency_sample(_)),
+    statistics(garbage_collection, [GC0, _, GCMs0|_]),
     State0 = ctl{side:Side, strategy:Strategy, name:Name, socket:Socket,
                  options:Options, sync:Sync, players:[],
                  memory:Memory, chaser:none, intentions:[],
+                 posted:[], settled:[], gc0:GC0-GCMs0, last_answer:none,
                  deliberating:false, last_msg:Now, last_hello:0.0,
                  stats:Stats0},
     setup_call_cleanup(
@@ -290,7 +324,7 @@ write_statistics(File, Stats) :-
         close(Out)).
 
 stop_deliberation(Side) :-
-    catch(deliberation_stop(Side), E, print_message(warning, E)).
+    catch(planners_stop(Side), E, print_message(warning, E)).
 
 send_hello(State0, State) :-
     zmq_send_json(State0.socket,
@@ -315,6 +349,8 @@ controller_loop(State0, State) :-
     ).
 
 control(stop, State0, State0.put(done, true)).
+control(repost(Robot), State0, State) :-
+    repost(Robot, State0, State).
 control(statistics(From), State, State) :-
     final_statistics(State, Stats),
     thread_send_message(From, team_statistics(State.side, Stats)).
@@ -413,7 +449,8 @@ start_players(Field, State0, State) :-
         (   State1.strategy == deliberative,
             State1.deliberating == false
         ->  field_players(Players, Deliberators),
-            deliberation_start(State1.side, Deliberators, State1.options),
+            planners_start(State1.side, Deliberators, State1.sync,
+                           State1.options),
             State = State1.put(deliberating, true)
         ;   State = State1
         )
@@ -432,21 +469,39 @@ frame(Frame, State0, State) :-
     catch(frame_world(Frame, State0.side, World0), E, true),
     (   nonvar(E)
     ->  skip(State0, E, State)
+    ;   State0.last_answer = Seq-Wheels0,
+        World0.seq =:= Seq
+    ->  % the same frame again (the simulator re-sends it to a team that
+        % said hello again): the same answer, not a second decision,
+        % which would step the planners and intentions twice
+        zmq_send_json(State0.socket,
+                      _{type:"command", seq:Seq, wheels:Wheels0}),
+        add_stat(repeated_frames, State0, State)
     ;   World = World0,
-        world_beliefs(World, State0.memory, Beliefs, Memory),
-        State1 = State0.put(memory, Memory),
+        frame_beliefs(World, Beliefs, State0, State1),
         safe_decide(World, Beliefs, State1, State2, Wheels),
         zmq_send_json(State2.socket,
                       _{type:"command", seq:World.seq, wheels:Wheels}),
         get_time(T1),
         LatencyMs is (T1 - T0)*1000,
-        add_sample(latency_ms, LatencyMs, State2, State3),
-        add_stat(commands, State3, State4),
+        assertz(latency_sample(LatencyMs)),
+        add_stat(commands, State2, State3),
+        State4 = State3.put(last_answer, World.seq-Wheels),
         (   World.mode == 'end',
             option(exit_at_end(true), State4.options, true)
         ->  State = State4.put(done, true)
         ;   State = State4
         )
+    ).
+
+%   The beliefs are the planners' and goalgen's: a reactive team, which
+%   plays on the world alone, does without them.
+frame_beliefs(World, Beliefs, State0, State) :-
+    (   State0.strategy == deliberative
+    ->  world_beliefs(World, State0.memory, Beliefs, Memory),
+        State = State0.put(memory, Memory)
+    ;   Beliefs = [],
+        State = State0
     ).
 
 %   Whatever goes wrong deciding, the frame is answered: a fault in the
@@ -483,11 +538,10 @@ decide(World, Beliefs, State0, State, Wheels) :-
                   live_intention(A, Since, World, Beliefs)
                 ),
                 Busy),
-        deliberation_post(State0.side, World.seq, Beliefs, Desires, Busy,
-                          Posted),
-        deliberation_actions(State0.side, State0.sync, World.seq, Posted,
-                             Actions),
-        State1 = State0.put(chaser, Chaser)
+        planners_post(World.seq, Beliefs, Desires, Busy, Posted,
+                      State0, State01),
+        planners_actions(World.seq, Posted, State01, State02, Actions),
+        State1 = State02.put(chaser, Chaser)
     ;   Desires = [],
         Actions = [],
         State1 = State0
@@ -563,11 +617,199 @@ intention_timeout(carry(_, _, _), 2.5).
 intention_timeout(kick(_, _, _), 0.6).
 
                  /*******************************
+                 *           PLANNERS           *
+                 *******************************/
+
+%   One planner per field player, named Side-Name, all answering on the
+%   side's one answers queue. Each cycle the planner's perception hook
+%   (robot_perception/5) sets the robot's waypoint map from its beliefs
+%   and makes goalgen's desire its goal; agent.pl does the rest (the
+%   queue of one, goal replacement, restart after an exception, the fixed
+%   point of an unchanged perception).
+
+:- dynamic answers_queue/2.             % Side, Queue
+
+planners_start(Side, Names, Sync, Options) :-
+    planners_stop(Side),
+    option(max_nodes(MaxNodes), Options, 400),
+    option(depth(DB), Options, 8),
+    (   Sync == true
+    ->  DefaultNice = none
+    ;   DefaultNice = 10
+    ),
+    option(planner_nice(Nice), Options, DefaultNice),
+    message_queue_create(Q),
+    assertz(answers_queue(Side, Q)),
+    forall(member(Name, Names),
+           planner_start(Side-Name, representation,
+                         [ perception_hook(robot_perception),
+                           answers(Q), max_nodes(MaxNodes), depth(DB),
+                           nice(Nice)
+                         ])).
+
+planners_stop(Side) :-
+    forall(current_planner(Side-Name),
+           catch(planner_stop(Side-Name), E, print_message(warning, E))),
+    forall(retract(answers_queue(Side, Q)),
+           catch(message_queue_destroy(Q), _, true)).
+
+%   The perception hook, in the planner's thread: the beliefs a robot's
+%   planner gets are its state; its desire is its goal.
+robot_perception(percept(Own, Goal), Given, Own, Desired) :-
+    situation_waypoints(Own, [Goal|Given], Waypoints, Shooting),
+    set_waypoints(Waypoints, Shooting),
+    (   Goal == none
+    ->  Desired = []
+    ;   Desired = [Goal]
+    ).
+
+%   Post each planner of the side the beliefs that bear on its goal (its
+%   own cell; for a goal on the ball also the ball, whether it carries
+%   it, and the opponents) and its desire from Desires (Name-Goal). A
+%   planner whose perception is the one it had last, and whose robot (in
+%   Busy) is still executing the intention it gave, or whose goal holds
+%   (settled), is not posted: at the grain of cells nothing has happened
+%   for it to plan about. Posted are the names posted.
+planners_post(Seq, Beliefs, Desires, Busy, Posted, State00, State) :-
+    reposts(State00, State0),
+    Side = State0.side,
+    findall(Name, current_planner(Side-Name), Names),
+    foldl(post_one(Side, Seq, Beliefs, Desires, Busy, State0.settled),
+          Names, State0.posted-[], Last-Posted0),
+    reverse(Posted0, Posted),
+    State = State0.put(posted, Last).
+
+post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
+         Last0-Posted0, Last-Posted) :-
+    (   memberchk(Name-Goal, Desires)
+    ->  true
+    ;   Goal = none
+    ),
+    robot_beliefs(Name, Goal, Beliefs, Own),
+    (   memberchk(Name-Percept, Last0),
+        Percept == Own-Goal,
+        (   memberchk(Name, Busy)
+        ->  true
+        ;   memberchk(Name, Settled)
+        )
+    ->  Last = Last0,
+        Posted = Posted0
+    ;   planner_post(Side-Name, Seq, percept(Own, Goal)),
+        (   selectchk(Name-_, Last0, Last1)
+        ->  true
+        ;   Last1 = Last0
+        ),
+        Last = [Name-(Own-Goal)|Last1],
+        Posted = [Name|Posted0]
+    ).
+
+%   A goal was added (add_goal/2): post Robot's planner this frame even
+%   if its perception is the one it had. Asked for by a control message,
+%   taken here too so that a frame already read does not miss it.
+reposts(State0, State) :-
+    (   thread_peek_message(control(repost(Robot)))
+    ->  thread_get_message(control(repost(Robot))),
+        repost(Robot, State0, State1),
+        reposts(State1, State)
+    ;   State = State0
+    ).
+
+repost(Robot, State0, State) :-
+    (   selectchk(Robot-_, State0.posted, Posted)
+    ->  State = State0.put(posted, Posted)
+    ;   State = State0
+    ).
+
+robot_beliefs(Name, Goal, Beliefs, Own) :-
+    (   Goal = waiting_at(_, _)
+    ->  include(own_belief(Name, position), Beliefs, Own)
+    ;   Goal = carrying(_, _)
+    ->  include(own_belief(Name, ball), Beliefs, Own)
+    ;   include(own_belief(Name, shot), Beliefs, Own)
+    ).
+
+own_belief(Name, _, waiting_at(Name, _)).
+own_belief(_, Kind, waiting_at(ball, _)) :-
+    Kind \== position.
+own_belief(Name, Kind, carrying(Name, ball)) :-
+    Kind \== position.
+own_belief(_, shot, waiting_at(opp(_), _)).
+
+%   The planners' answers, Name-Action. Synchronous: the answer to frame
+%   Seq of every planner posted; otherwise the newest answers that have
+%   arrived, without waiting. A planner that answered noop with its plan
+%   complete is settled: it has nothing to do until its perception
+%   changes.
+planners_actions(Seq, Posted, State0, State, Actions) :-
+    Side = State0.side,
+    answers_queue(Side, Q),
+    (   State0.sync == true
+    ->  findall(Side-Name, member(Name, Posted), Ids),
+        planner_answers(Q, Seq, Ids, Answers)
+    ;   planner_take_answers(Q, Answers)
+    ),
+    foldl(note_settled, Answers, State0.settled-Actions, Settled-[]),
+    State = State0.put(settled, Settled).
+
+note_settled(_-Name-answer(A, O), Settled0-[Name-A|As], Settled-As) :-
+    (   selectchk(Name, Settled0, Settled1)
+    ->  true
+    ;   Settled1 = Settled0
+    ),
+    (   A == noop,
+        O == planned
+    ->  Settled = [Name|Settled1]
+    ;   Settled = Settled1
+    ).
+
+%   Per robot its planner's statistics (cycles, plans found, actions,
+%   noops, replans, restarts, fixed points, cycle time p50/p99 in ms),
+%   and their totals under `total`.
+planners_status(Side, Status) :-
+    findall(Name-S-Ms,
+            ( current_planner(Side-Name),
+              planner_summary(Side-Name, S, Ms)
+            ),
+            Triples),
+    findall(Name-S, member(Name-S-_, Triples), Pairs),
+    findall(T, ( member(_-_-Ms, Triples), member(T, Ms) ), Times),
+    percentiles(Times, P50, P99),
+    foldl(add_counts, Pairs, _{cycles:0, plans:0, actions:0, noops:0,
+                               replans:0, restarts:0, fixed_points:0},
+          Total0),
+    dict_pairs(Status0, planners, Pairs),
+    Status = Status0.put(total,
+                         Total0.put(_{cycle_ms_p50:P50, cycle_ms_p99:P99})).
+
+planner_summary(Id, S, Ms) :-
+    planner_status(Id, P),
+    planner_cycle_times(Id, Ms),
+    percentiles(Ms, P50, P99),
+    Replans is P.replans + P.resets,
+    S = _{cycles:P.cycles, plans:P.new_plans, actions:P.actions,
+          noops:P.noops, replans:Replans, restarts:P.restarts,
+          fixed_points:P.fixed_points, cycle_ms_p50:P50, cycle_ms_p99:P99}.
+
+add_counts(_-S, T0, T) :-
+    dict_pairs(T0, Tag, Pairs0),
+    maplist(add_count(S), Pairs0, Pairs),
+    dict_pairs(T, Tag, Pairs).
+
+add_count(S, K-V0, K-V) :-
+    get_dict(K, S, N),
+    V is V0 + N.
+
+                 /*******************************
                  *          STATISTICS          *
                  *******************************/
 
+%   Frame-to-command latencies, one fact a frame in the controller's
+%   thread: kept off the stacks, a match's worth of samples costs the
+%   garbage collector nothing.
+:- thread_local latency_sample/1.       % Milliseconds
+
 empty_stats(stats{frames_skipped:0, commands:0, hellos:0, errors:0,
-                  actions:0, holds:0, fallbacks:0, latency_ms:[]}).
+                  actions:0, holds:0, fallbacks:0, repeated_frames:0}).
 
 add_stat(Key0, State0, State) :-
     (   Key0 == skipped
@@ -578,23 +820,28 @@ add_stat(Key0, State0, State) :-
     V is S0.Key + 1,
     State = State0.put(stats, S0.put(Key, V)).
 
-add_sample(Key, V, State0, State) :-
-    S0 = State0.stats,
-    State = State0.put(stats, S0.put(Key, [V|S0.Key])).
-
 final_statistics(State, Stats) :-
     S = State.stats,
-    percentiles(S.latency_ms, LP50, LP99),
+    findall(Ms, latency_sample(Ms), Latencies),
+    percentiles(Latencies, LP50, LP99),
+    statistics(garbage_collection, [GC1, _, GCMs1|_]),
+    State.gc0 = GC0-GCMs0,
+    GCs is GC1 - GC0,
+    GCMs is GCMs1 - GCMs0,
+    thread_nice(Nice),
     (   State.deliberating == true
-    ->  deliberation_status(State.side, Planners)
+    ->  planners_status(State.side, Planners)
     ;   Planners = _{}
     ),
     Stats = _{side:State.side, strategy:State.strategy,
               commands:S.commands, frames_skipped:S.frames_skipped,
               hellos:S.hellos, errors:S.errors,
+              repeated_frames:S.repeated_frames,
               actions_executed:S.actions, holds:S.holds,
               fallbacks:S.fallbacks,
               latency_ms_p50:LP50, latency_ms_p99:LP99,
+              controller_gc:_{count:GCs, ms:GCMs},
+              controller_nice:Nice,
               planners:Planners}.
 
 
