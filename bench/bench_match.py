@@ -4,8 +4,9 @@ Plays, through `bin/cpop match` (the simulator and two Prolog team
 processes, lockstep, synchronous teams, no recording), MATCHES matches
 with seeds 1..MATCHES of deliberative (blue) vs reactive (yellow) and of
 reactive vs reactive as the baseline, and one real-time match with
-asynchronous teams for the frame-to-command latency. Prints the match
-table (wins, draws, losses, goal difference), planner cycle time and
+asynchronous teams for the frame-to-command latency, played twice: the
+controller threads time-shared, then SCHED_FIFO (--controller-realtime
+10). Prints the match table (wins, draws, losses, goal difference), planner cycle time and
 frame-to-command latency p50/p99, and sim seconds played per wall second.
 
 A benchmark, not a test: bench/README.md records its figures. The
@@ -69,14 +70,15 @@ class Tally:
             self.cycle_p99_ms.append(total["cycle_ms_p99"])
 
 
-def play(blue: str, yellow: str, seed: int, duration_s: float, sync: bool) -> dict:
+def play(blue: str, yellow: str, seed: int, duration_s: float, sync: bool,
+         extra: tuple[str, ...] = ()) -> dict:
     """One match through bin/cpop; its merged result file."""
     with tempfile.TemporaryDirectory() as tmp:
         result = Path(tmp) / "result.json"
         mode = "--sync" if sync else "--async"
         subprocess.run([str(CPOP), "match", "--blue", blue, "--yellow", yellow,
                         "--seed", str(seed), "--duration", str(duration_s),
-                        mode, "--record", "none", "--result", str(result)],
+                        mode, "--record", "none", "--result", str(result), *extra],
                        check=True, stdout=subprocess.DEVNULL, timeout=1200,
                        env={**os.environ, "DISPLAY": ""})
         return json.loads(result.read_text())
@@ -121,10 +123,17 @@ def main() -> int:
           f"p99 {median(d.cycle_p99_ms):.3f} ms (median over matches)")
     print(f"frame-to-command latency, synchronous: p50 {median(d.latency_p50_ms):.3f} ms, "
           f"p99 {median(d.latency_p99_ms):.3f} ms")
-    live = play("deliberative", "reactive", 1, min(duration_s, 30.0), sync=False)
-    team = live["prolog_teams"]["blue"]
-    print(f"frame-to-command latency, asynchronous (real time, {live['sim_time_s']:.0f} s): "
-          f"p50 {team['latency_ms_p50']:.3f} ms, p99 {team['latency_ms_p99']:.3f} ms")
+    # The same real-time match with the controllers time-shared (the
+    # default) and SCHED_FIFO (--controller-realtime, which needs the
+    # privilege; the result says which was in effect).
+    for label, extra in (("time-shared", ()),
+                         ("controller SCHED_FIFO 10", ("--controller-realtime", "10"))):
+        live = play("deliberative", "reactive", 1, min(duration_s, 30.0), sync=False,
+                    extra=extra)
+        team = live["prolog_teams"]["blue"]
+        print(f"frame-to-command latency, asynchronous (real time, {live['sim_time_s']:.0f} s, "
+              f"{label}, in effect: FIFO {team.get('controller_realtime', 0)}): "
+              f"p50 {team['latency_ms_p50']:.3f} ms, p99 {team['latency_ms_p99']:.3f} ms")
     return 0
 
 

@@ -11,6 +11,20 @@
       set_thread_nice(+Nice)  make it Nice (-20..19); raising it is
                               always allowed, lowering it needs
                               CAP_SYS_NICE
+      thread_realtime(-Prio)  0 when the calling thread is scheduled
+                              normally (SCHED_OTHER), else its
+                              SCHED_FIFO priority (1..99)
+      set_thread_realtime(+Prio)
+                              0: back to SCHED_OTHER; 1..99: SCHED_FIFO
+                              at that priority (needs CAP_SYS_NICE or an
+                              RLIMIT_RTPRIO allowance).  team.pl gives it
+                              to a controller thread: a thread woken by
+                              a frame then runs at once instead of
+                              waiting out another thread's time slice,
+                              which on 2 busy cores costs milliseconds.
+                              Threads the caller creates afterwards
+                              inherit the policy; agent.pl's planners
+                              put themselves back to SCHED_OTHER.
 
     A failure of the system call raises
     error(system_error(Call, Message), _), Message strerror's text.
@@ -20,6 +34,7 @@
 #include <SWI-Prolog.h>
 #include <errno.h>
 #include <string.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -70,8 +85,42 @@ pl_set_thread_nice(term_t nice)
   return TRUE;
 }
 
+static foreign_t
+pl_thread_realtime(term_t prio)
+{ int policy = sched_getscheduler(own_tid());
+  struct sched_param param;
+
+  if ( policy == -1 )
+    return raise_system_error("sched_getscheduler", errno);
+  if ( policy != SCHED_FIFO && policy != SCHED_RR )
+    return PL_unify_integer(prio, 0);
+  if ( sched_getparam(own_tid(), &param) != 0 )
+    return raise_system_error("sched_getparam", errno);
+  return PL_unify_integer(prio, param.sched_priority);
+}
+
+static foreign_t
+pl_set_thread_realtime(term_t prio)
+{ int value;
+  struct sched_param param;
+  int policy;
+
+  if ( !PL_get_integer_ex(prio, &value) )
+    return FALSE;
+  if ( value < 0 || value > 99 )
+    return PL_domain_error("realtime_priority", prio);
+  memset(&param, 0, sizeof(param));
+  param.sched_priority = value;
+  policy = value == 0 ? SCHED_OTHER : SCHED_FIFO;
+  if ( sched_setscheduler(own_tid(), policy, &param) != 0 )
+    return raise_system_error("sched_setscheduler", errno);
+  return TRUE;
+}
+
 install_t
 install_cpop_sched(void)
 { PL_register_foreign("thread_nice", 1, pl_thread_nice, 0);
   PL_register_foreign("set_thread_nice", 1, pl_set_thread_nice, 0);
+  PL_register_foreign("thread_realtime", 1, pl_thread_realtime, 0);
+  PL_register_foreign("set_thread_realtime", 1, pl_set_thread_realtime, 0);
 }

@@ -17,6 +17,8 @@
             percentiles/3,              % +Samples, -P50, -P99
             thread_nice/1,              % -Nice
             set_thread_nice/1,          % +Nice
+            thread_realtime/1,          % -Priority
+            set_thread_realtime/1,      % +Priority
             agent_run/1                 % +Options
           ]).
 :- use_module(continuouspop,
@@ -39,6 +41,21 @@
 %
 %   @error system_error(setpriority, Message) when the system refuses.
 %   @error domain_error(nice_value, Nice) out of -20..19.
+
+%!  thread_realtime(-Priority) is det.
+%!  set_thread_realtime(+Priority) is det.
+%
+%   The real-time scheduling of the calling thread alone, from
+%   c/cpop_sched.c: Priority 0 is normal time sharing (SCHED_OTHER),
+%   1..99 is SCHED_FIFO at that priority.  A FIFO thread runs as soon as
+%   it is runnable, ahead of every time-shared thread of the machine;
+%   threads it creates inherit it (planner threads drop it: see
+%   planner_start/3).  Setting a priority above 0 needs the privilege
+%   (CAP_SYS_NICE or RLIMIT_RTPRIO).
+%
+%   @error system_error(sched_setscheduler, Message) when the system
+%   refuses.
+%   @error domain_error(realtime_priority, Priority) out of 0..99.
 :- prolog_load_context(directory, Dir),
    atom_concat(Dir, '/../build/lib/cpop_sched', Sched),
    use_foreign_library(Sched).
@@ -129,6 +146,9 @@ with a reactive strategy").
 %     - nice(+N): the planner thread's OS nice value (set_thread_nice/1
 %       of c/cpop_sched.c), e.g. 10 to keep a controller thread of the
 %       same process ahead of its planners on few cores.
+%
+%   The planner thread is always time-shared (SCHED_OTHER), also when
+%   the caller runs real-time (set_thread_realtime/1).
 %
 %   The planner is set up (continuouspop_init/2) before planner_start/3
 %   returns, so a bad option raises here.
@@ -499,6 +519,12 @@ planner_main(Domain, Options, Config, Creator) :-
 
 planner_init(Domain, Options, Config) :-
     Config = config(_, _, Hook, Nice, _, _),
+    % a planner created by a real-time controller thread would inherit
+    % its FIFO priority and take the core the controller needs
+    (   thread_realtime(0)
+    ->  true
+    ;   set_thread_realtime(0)
+    ),
     (   Nice == none
     ->  true
     ;   set_thread_nice(Nice)

@@ -87,7 +87,7 @@ usage_error(Fmt, Args) :-
 %
 %   `bin/cpop team --side blue|yellow [--strategy deliberative|reactive]
 %   [--endpoint E] [--name N] [--sync] [--max-nodes N]
-%   [--controller-nice N] [--stats FILE]`.
+%   [--controller-nice N] [--controller-realtime P] [--stats FILE]`.
 
 team_main(Argv) :-
     (   memberchk('--help', Argv)
@@ -115,6 +115,8 @@ match ends.~n~n\c
   --max-nodes N     the planners' search budget per repair (default 400)~n\c
   --controller-nice N  the controller thread's OS nice value (negative:~n\c
                     ahead of other processes; needs CAP_SYS_NICE)~n\c
+  --controller-realtime P  run the controller thread SCHED_FIFO at priority~n\c
+                    P (1..99; default 0: time-shared; needs CAP_SYS_NICE)~n\c
   --stats FILE      write the team's statistics as JSON at the end~n", []).
 
 team_options(Flags, Options) :-
@@ -131,6 +133,7 @@ team_option(sync(B), sync(B)).
 team_option(max_nodes(N), max_nodes(N)).
 team_option(stats(F), stats_file(F)).
 team_option(controller_nice(N), controller_nice(N)).
+team_option(controller_realtime(P), controller_realtime(P)).
 
 %   --flag value pairs and --switch flags, checked per command.
 parse_flags([], _, []).
@@ -159,6 +162,7 @@ flag_kind(team, sync, switch).
 flag_kind(team, max_nodes, integer).
 flag_kind(team, stats, atom).
 flag_kind(team, controller_nice, integer).
+flag_kind(team, controller_realtime, integer).
 flag_kind(match, blue, oneof([deliberative, reactive, idle, chase])).
 flag_kind(match, yellow, oneof([deliberative, reactive, idle, chase])).
 flag_kind(match, seed, integer).
@@ -171,6 +175,7 @@ flag_kind(match, result, atom).
 flag_kind(match, league, oneof([middle, small])).
 flag_kind(match, max_nodes, integer).
 flag_kind(match, controller_nice, integer).
+flag_kind(match, controller_realtime, integer).
 flag_kind(match, quiet, switch).
 
 flag_value(atom, _, V, V).
@@ -224,6 +229,8 @@ replay and result paths, and each team's statistics.~n~n\c
   --league L        middle (5 v 5, default) or small (3 v 3)~n\c
   --max-nodes N     the planners' search budget per repair~n\c
   --controller-nice N  the Prolog teams' controller threads' nice value~n\c
+  --controller-realtime P  the Prolog teams' controller threads run~n\c
+                    SCHED_FIFO at priority P (default 0: time-shared)~n\c
   --quiet           print only the score line~n", []).
 
 %!  play_match(+Options, -Result) is det.
@@ -397,8 +404,13 @@ start_team(Ctx, Endpoint, Side-Strategy, team(Side, Pid, StatsFile)) :-
     ),
     (   option(controller_nice(CN), Ctx.options)
     ->  format(atom(CNA), '~w', [CN]),
-        append(Args2, ['--controller-nice', CNA], Args)
-    ;   Args = Args2
+        append(Args2, ['--controller-nice', CNA], Args3)
+    ;   Args3 = Args2
+    ),
+    (   option(controller_realtime(RT), Ctx.options)
+    ->  format(atom(RTA), '~w', [RT]),
+        append(Args3, ['--controller-realtime', RTA], Args)
+    ;   Args = Args3
     ),
     process_create(path(swipl), ['-O', '-g', 'match:main', '-t', 'halt(1)'|Args],
                    [process(Pid)]),

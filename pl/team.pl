@@ -32,7 +32,8 @@
                       planner_take_answers/2, planner_add_goals/2, planner_current_plan/2,
                       planner_status/2, planner_cycle_times/2, planner_stop/1,
                       current_planner/1, percentiles/3,
-                      thread_nice/1, set_thread_nice/1]).
+                      thread_nice/1, set_thread_nice/1,
+                      thread_realtime/1, set_thread_realtime/1]).
 
 /** <module> The soccer team process
 
@@ -106,11 +107,20 @@ work while the match runs.
 %       the other processes of the machine, as a real-time control loop
 %       is; it needs the privilege (CAP_SYS_NICE), and without it a
 %       warning says so and the team plays on at its own priority;
+%     - controller_realtime(+P): run the controller thread SCHED_FIFO at
+%       priority P (1..99; default 0, time-shared).  Woken by a frame, it
+%       then gets a core at once instead of waiting out another thread's
+%       time slice (on 2 busy cores, milliseconds: the asynchronous
+%       frame-to-command p99 in bench/README.md).  Its planners stay
+%       time-shared.  Needs the privilege (CAP_SYS_NICE); without it a
+%       warning says so and the team plays on time-shared;
 %     - exit_at_end(+Bool): stop when the match ends (default false
 %       here, true for team_run/2).
 %
 %   @error permission_error(start, team, Side) when Side already runs.
 %   @error type_error(between(-20, 19), N) for a nice value out of range.
+%   @error type_error(between(0, 99), P) for a real-time priority out of
+%   range.
 %   @error domain_error(side, Side), domain_error(strategy, S).
 
 team_start(Side, Options) :-
@@ -146,7 +156,11 @@ check_options(Side, Options) :-
              O =.. [Key, N],
              memberchk(Key, [planner_nice, controller_nice])
            ),
-           must_be(between(-20, 19), N)).
+           must_be(between(-20, 19), N)),
+    (   option(controller_realtime(P), Options)
+    ->  must_be(between(0, 99), P)
+    ;   true
+    ).
 
 team_main(Side, Options) :-
     catch(team_run(Side, Options), E,
@@ -292,6 +306,12 @@ run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
     (   option(controller_nice(Nice), Options)
     ->  catch(set_thread_nice(Nice), E,
               print_message(warning, E))
+    ;   true
+    ),
+    (   option(controller_realtime(Prio), Options),
+        Prio > 0
+    ->  catch(set_thread_realtime(Prio), E2,
+              print_message(warning, E2))
     ;   true
     ),
     empty_memory(Memory),
@@ -829,6 +849,7 @@ final_statistics(State, Stats) :-
     GCs is GC1 - GC0,
     GCMs is GCMs1 - GCMs0,
     thread_nice(Nice),
+    thread_realtime(Realtime),
     (   State.deliberating == true
     ->  planners_status(State.side, Planners)
     ;   Planners = _{}
@@ -842,6 +863,7 @@ final_statistics(State, Stats) :-
               latency_ms_p50:LP50, latency_ms_p99:LP99,
               controller_gc:_{count:GCs, ms:GCMs},
               controller_nice:Nice,
+              controller_realtime:Realtime,
               planners:Planners}.
 
 

@@ -294,6 +294,66 @@ test(planner_thread_nice, [ setup(message_queue_create(_, [alias(agent_test_tid)
 test(bad_nice, [error(type_error(between(-20, 19), 40))]) :-
     planner_start(n, blocks, [nice(40)]).
 
+%   policy_of_task(+Tid, -Policy, -RtPriority): fields 41 and 40 of
+%   /proc/self/task/Tid/stat (0 is SCHED_OTHER, 1 SCHED_FIFO).
+policy_of_task(Tid, Policy, RtPriority) :-
+    format(atom(File), '/proc/self/task/~w/stat', [Tid]),
+    read_file_to_string(File, Stat, []),
+    split_string(Stat, ")", "", Parts),
+    last(Parts, Rest),
+    split_string(Rest, " ", " ", Fields),
+    nth1(38, Fields, RtS),
+    nth1(39, Fields, PolicyS),
+    number_string(RtPriority, RtS),
+    number_string(Policy, PolicyS).
+
+%   As root (CI, make test) the calling thread goes SCHED_FIFO and back;
+%   a planner it starts meanwhile runs time-shared.  Without the
+%   privilege the system's refusal is the error the docs name.
+test(realtime_controller_planner_time_shared,
+     [ setup(message_queue_create(_, [alias(agent_test_tid)])),
+       cleanup(( planner_stop(rt),
+                 message_queue_destroy(agent_test_tid)
+               ))
+     ]) :-
+    thread_create(realtime_round_trip(Result), Id, []),
+    thread_join(Id, Status),
+    assertion(Status == true),
+    (   current_prolog_flag(unix, true),
+        catch(process_euid(0), _, fail)
+    ->  assertion(Result = fifo(5, 1, 5, 0, 0, 0))
+    ;   assertion(Result = refused(sched_setscheduler))
+    ).
+
+process_euid(Uid) :-
+    read_file_to_string('/proc/self/status', Status, []),
+    split_string(Status, "\n", "", Lines),
+    member(Line, Lines),
+    split_string(Line, "\t", " ", ["Uid:", _Real, Effective|_]),
+    number_string(Uid, Effective),
+    !.
+
+realtime_round_trip(Result) :-
+    catch(set_thread_realtime(5), error(system_error(Call, _), _),
+          ( Result = refused(Call) )),
+    (   nonvar(Result)
+    ->  true
+    ;   thread_realtime(Prio),
+        thread_self(Me),
+        thread_property(Me, system_thread_id(MyTid)),
+        policy_of_task(MyTid, MyPolicy, MyRt),
+        planner_start(rt, blocks, [perception_hook(report_tid)]),
+        planner_step(rt, [], _, [timeout(10)]),
+        thread_get_message(agent_test_tid, tid(Tid), [timeout(10)]),
+        policy_of_task(Tid, PlannerPolicy, PlannerRt),
+        set_thread_realtime(0),
+        thread_realtime(Prio0),
+        Result = fifo(Prio, MyPolicy, MyRt, PlannerPolicy, PlannerRt, Prio0)
+    ).
+
+test(bad_realtime_priority, [error(domain_error(realtime_priority, 100))]) :-
+    set_thread_realtime(100).
+
 test(bad_option_raises_at_start, [error(type_error(list, oops))]) :-
     planner_start(p, blocks, [goals(oops)]).
 

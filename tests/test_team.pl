@@ -137,6 +137,9 @@ test(reconnects_after_simulator_restart,
     assertion(R.teams.blue.joins >= 1),
     assertion(R.teams.blue.commands >= R.frames - 1).
 
+test(realtime_out_of_range, [error(type_error(between(0, 99), 120))]) :-
+    team_start(blue, [controller_realtime(120)]).
+
 test(nice_out_of_range, [error(type_error(between(-20, 19), 30))]) :-
     team_start(blue, [planner_nice(30)]).
 
