@@ -31,10 +31,12 @@ user:message_hook(cpop_planner_restarted(Id, _), error, _) :-
 stop_all :-
     forall(current_planner(Id), planner_stop(Id)).
 
-wait_cycles(Id, N) :-
+%   wait_status(+Id, +Key, +N): wait up to 5 s for planner Id's status
+%   Key (cycles, restarts) to reach N.
+wait_status(Id, Key, N) :-
     between(1, 500, _),
     planner_status(Id, S),
-    (   S.cycles >= N
+    (   get_dict(Key, S, V), V >= N
     ->  !
     ;   sleep(0.01),
         fail
@@ -83,7 +85,7 @@ test(newest_perception_wins, [ setup(message_queue_create(_, [alias(agent_test_g
     planner_post(p, S0),
     planner_post(p, S1),
     thread_send_message(agent_test_gate, open),
-    wait_cycles(p, 2),
+    wait_status(p, cycles, 2),
     sleep(0.1),
     planner_status(p, Status),
     % the first and the newest perception were planned on; two were dropped
@@ -162,17 +164,23 @@ report_tid(State, _Given, State, []) :-
     thread_property(Me, system_thread_id(Tid)),
     thread_send_message(agent_test_tid, tid(Tid)).
 
-nice_of_task(Tid, Nice) :-
+%   task_stat(+Tid, +Field, -Value): field Field (1-based, as proc(5)
+%   numbers them; 3 or more) of /proc/self/task/Tid/stat, a number.
+task_stat(Tid, Field, Value) :-
     format(atom(File), '/proc/self/task/~w/stat', [Tid]),
     read_file_to_string(File, Stat, []),
     % the command name, in parentheses, may hold spaces: take what
-    % follows the last ")"
+    % follows the last ")", the fields from the 3rd (state) on
     split_string(Stat, ")", "", Parts),
     last(Parts, Rest),
     split_string(Rest, " ", " ", Fields),
-    % fields from the state (3rd of stat) on: nice is the 19th
-    nth1(17, Fields, NiceS),
-    number_string(Nice, NiceS).
+    I is Field - 2,
+    nth1(I, Fields, S),
+    number_string(Value, S).
+
+%   nice is field 19 of stat
+nice_of_task(Tid, Nice) :-
+    task_stat(Tid, 19, Nice).
 
 test(hook_and_goal_replacement,
      [ setup(message_queue_create(Q)),
@@ -295,17 +303,10 @@ test(bad_nice, [error(type_error(between(-20, 19), 40))]) :-
     planner_start(n, blocks, [nice(40)]).
 
 %   policy_of_task(+Tid, -Policy, -RtPriority): fields 41 and 40 of
-%   /proc/self/task/Tid/stat (0 is SCHED_OTHER, 1 SCHED_FIFO).
+%   stat (0 is SCHED_OTHER, 1 SCHED_FIFO).
 policy_of_task(Tid, Policy, RtPriority) :-
-    format(atom(File), '/proc/self/task/~w/stat', [Tid]),
-    read_file_to_string(File, Stat, []),
-    split_string(Stat, ")", "", Parts),
-    last(Parts, Rest),
-    split_string(Rest, " ", " ", Fields),
-    nth1(38, Fields, RtS),
-    nth1(39, Fields, PolicyS),
-    number_string(RtPriority, RtS),
-    number_string(Policy, PolicyS).
+    task_stat(Tid, 41, Policy),
+    task_stat(Tid, 40, RtPriority).
 
 %   As root (CI, make test) the calling thread goes SCHED_FIFO and back;
 %   a planner it starts meanwhile runs time-shared.  Without the
@@ -365,20 +366,11 @@ test(killed_planner_recovers, [cleanup(planner_stop(p))]) :-
     retractall(user:restart_logged(_)),
     planner_start(p, blocks, [goals([on(a, b)])]),
     planner_kill(p),
-    wait_restarts(p, 1),
+    wait_status(p, restarts, 1),
     assertion(user:restart_logged(p)),
     two_on_table(S0),
     planner_step(p, S0, A, [timeout(10)]),
     assertion(A == move(a, table, b)).
-
-wait_restarts(Id, N) :-
-    between(1, 500, _),
-    planner_status(Id, S),
-    (   S.restarts >= N
-    ->  !
-    ;   sleep(0.01),
-        fail
-    ).
 
 test(agent_run_with_fallback) :-
     two_on_table(S0),
