@@ -397,24 +397,26 @@ start_team(Ctx, Endpoint, Side-Strategy, team(Side, Pid, StatsFile)) :-
     ->  append(Args0, ['--sync'], Args1)
     ;   Args1 = Args0
     ),
-    (   option(max_nodes(N), Ctx.options)
-    ->  format(atom(NA), '~w', [N]),
-        append(Args1, ['--max-nodes', NA], Args2)
-    ;   Args2 = Args1
-    ),
-    (   option(controller_nice(CN), Ctx.options)
-    ->  format(atom(CNA), '~w', [CN]),
-        append(Args2, ['--controller-nice', CNA], Args3)
-    ;   Args3 = Args2
-    ),
-    (   option(controller_realtime(RT), Ctx.options)
-    ->  format(atom(RTA), '~w', [RT]),
-        append(Args3, ['--controller-realtime', RTA], Args)
-    ;   Args = Args3
-    ),
+    Options = Ctx.options,
+    findall(Arg,
+            ( passed_to_team(Name, Flag),
+              Option =.. [Name, Value],
+              option(Option, Options),
+              (   Arg = Flag
+              ;   format(atom(Arg), '~w', [Value])
+              )
+            ),
+            Passed),
+    append(Args1, Passed, Args),
     process_create(path(swipl), ['-O', '-g', 'match:main', '-t', 'halt(1)'|Args],
                    [process(Pid)]),
     started_process(Pid).
+
+%   The options of `match` handed on to each team process, with the
+%   team's flag for them.
+passed_to_team(max_nodes, '--max-nodes').
+passed_to_team(controller_nice, '--controller-nice').
+passed_to_team(controller_realtime, '--controller-realtime').
 
 %   The simulator ends the match by itself; a team that crashed makes it
 %   wait for that side only up to its frame time-out, so the match goes on.
