@@ -209,7 +209,10 @@ match_main(Argv) :-
     ->  match_usage
     ;   parse_flags(Argv, match, Flags),
         play_match(Flags, Result),
-        print_match(Result)
+        (   option(quiet(true), Flags)
+        ->  print_score(Result)
+        ;   print_match(Result)
+        )
     ).
 
 match_usage :-
@@ -461,10 +464,13 @@ kill_wait(Pid) :-
                  *            REPORT            *
                  *******************************/
 
-print_match(R) :-
+print_score(R) :-
     Score = R.score,
     format("score: blue (~w) ~w - ~w yellow (~w)~n",
-           [R.blue_strategy, Score.blue, Score.yellow, R.yellow_strategy]),
+           [R.blue_strategy, Score.blue, Score.yellow, R.yellow_strategy]).
+
+print_match(R) :-
+    print_score(R),
     format("~w s of sim time in ~w s of wall time (~w mode)~n",
            [R.sim_time_s, R.wall_time_s, R.mode]),
     (   R.record == none

@@ -64,6 +64,20 @@ stop_sim(sim(Pid, Out)) :-
     catch(process_wait(Pid, _, [timeout(5)]), _, true),
     catch(close(Out), _, true).
 
+%   The lines `bin/cpop match Args` prints; it must exit 0.
+match_output(Args, Lines) :-
+    top(Top),
+    directory_file_path(Top, 'bin/cpop', Cpop),
+    setup_call_cleanup(
+        process_create(Cpop, [match|Args],
+                       [stdout(pipe(Out)), process(Pid), environment(['DISPLAY'=''])]),
+        read_string(Out, _, Text),
+        close(Out)),
+    process_wait(Pid, Status, [timeout(120)]),
+    assertion(Status == exit(0)),
+    split_string(Text, "\n", "", Lines0),
+    exclude(==(""), Lines0, Lines).
+
 read_json(File, D) :-
     setup_call_cleanup(open(File, read, In), json_read_dict(In, D), close(In)).
 
@@ -136,6 +150,24 @@ test(reconnects_after_simulator_restart,
     read_json(Result2, R),
     assertion(R.teams.blue.joins >= 1),
     assertion(R.teams.blue.commands >= R.frames - 1).
+
+test(match_quiet_prints_only_the_score,
+     [ setup(tmp_json(Result)),
+       cleanup(delete_file(Result))
+     ]) :-
+    match_output([ '--blue', chase, '--yellow', idle, '--duration', '3',
+                   '--record', none, '--result', Result, '--quiet' ],
+                 Lines),
+    assertion(length(Lines, 1)),
+    Lines = [Score],
+    assertion(sub_string(Score, 0, _, _, "score: blue (chase) ")),
+    assertion(sub_string(Score, _, _, 0, " - 0 yellow (idle)")),
+    match_output([ '--blue', chase, '--yellow', idle, '--duration', '3',
+                   '--record', none, '--result', Result ],
+                 Full),
+    assertion(Full = [Score|_]),
+    Full = [_|Rest],
+    assertion(( member(L, Rest), sub_string(L, 0, _, _, "3.0 s of sim time") )).
 
 test(realtime_out_of_range, [error(type_error(between(0, 99), 120))]) :-
     team_start(blue, [controller_realtime(120)]).
