@@ -3,6 +3,7 @@
             desire_for_player/4,        % +Beliefs, +Name, +Role, -Goal
             team_roles/4,               % +Beliefs, +Players, +Chaser0, -Roles
             team_desires/5,             % +Beliefs, +Players, +Chaser0, -Desires, -Chaser
+            steady_desires/4,           % +Desires0, +Chaser, +Desires, -Steady
             behind_ball/2               % +Beliefs, +Name
           ]).
 :- encoding(utf8).
@@ -297,3 +298,28 @@ team_desires(Beliefs, Players, Chaser0, Desires, Chaser) :-
               desire_for_player(Beliefs, Name, Role, Goal)
             ),
             Desires).
+
+%!  steady_desires(+Desires0, +Chaser, +Desires, -Steady) is det.
+%
+%   Desires (Name-Goal, as team_desires/5) with hysteresis against the
+%   previous frame's Desires0: a player other than Chaser keeps its
+%   previous place waiting_at(Name, Cell0) while the new one is a
+%   neighbour of Cell0 (at most one cell away). A place that follows the
+%   ball (on the shot line, behind the ball, at the far post) otherwise
+%   steps to the next cell every few frames as the ball rolls, and every
+%   step is a new goal: a fresh plan and a new intention for a move of
+%   a few centimetres. The chaser's place is never kept: it must be
+%   exactly behind the ball for the grab that follows.
+
+steady_desires(Desires0, Chaser, Desires, Steady) :-
+    maplist(steady_desire(Desires0, Chaser), Desires, Steady).
+
+steady_desire(Desires0, Chaser, Name-Goal, Name-Steady) :-
+    (   Name \== Chaser,
+        Goal = waiting_at(Name, Cell),
+        memberchk(Name-waiting_at(Name, Cell0), Desires0),
+        cell_distance(Cell0, Cell, D),
+        D =< 1
+    ->  Steady = waiting_at(Name, Cell0)
+    ;   Steady = Goal
+    ).

@@ -12,7 +12,7 @@
 :- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 :- use_module(library(lists), [member/2, reverse/2, selectchk/3]).
 :- use_module(library(http/json), [json_write_dict/3]).
-:- use_module(library(apply), [maplist/2, maplist/3, foldl/4, include/3]).
+:- use_module(library(apply), [maplist/2, maplist/3, foldl/4, include/3, exclude/3, partition/4]).
 :- use_module(library(option), [option/2, option/3, select_option/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
 :- use_module(library(debug), [debug/3]).
@@ -23,7 +23,7 @@
 :- use_module(field_grid, [field_grid_configure/1]).
 :- use_module(perceptions, [frame_world/3, world_beliefs/4, empty_memory/1,
                             robot_name/2]).
-:- use_module(goalgen, [team_desires/5]).
+:- use_module(goalgen, [team_desires/5, steady_desires/4]).
 :- use_module(reactive, [reactive_action/4, role/3]).
 :- use_module(actions, [execute_action/3]).
 :- use_module(representation, [intention_achieved/2]).
@@ -321,7 +321,7 @@ run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
     statistics(garbage_collection, [GC0, _, GCMs0|_]),
     State0 = ctl{side:Side, strategy:Strategy, name:Name, socket:Socket,
                  options:Options, sync:Sync, players:[],
-                 memory:Memory, chaser:none, intentions:[],
+                 memory:Memory, chaser:none, desires:[], intentions:[],
                  posted:[], settled:[], gc0:GC0-GCMs0, last_answer:none,
                  deliberating:false, last_msg:Now, last_hello:0.0,
                  stats:Stats0},
@@ -551,8 +551,9 @@ safe_decide(World, Beliefs, State0, State, Wheels) :-
 %   One intention per robot, then its wheels.
 decide(World, Beliefs, State0, State, Wheels) :-
     (   State0.deliberating == true
-    ->  team_desires(Beliefs, State0.players, State0.chaser, Desires,
+    ->  team_desires(Beliefs, State0.players, State0.chaser, Desires1,
                      Chaser),
+        steady_desires(State0.desires, Chaser, Desires1, Desires),
         findall(Name,
                 ( member(Name-intent(A, Since), State0.intentions),
                   live_intention(A, Since, World, Beliefs)
@@ -560,15 +561,33 @@ decide(World, Beliefs, State0, State, Wheels) :-
                 Busy),
         planners_post(World.seq, Beliefs, Desires, Busy, Posted,
                       State0, State01),
-        planners_actions(World.seq, Posted, State01, State02, Actions),
-        State1 = State02.put(chaser, Chaser)
+        State02 = State01.put(_{chaser:Chaser, desires:Desires}),
+        (   State02.sync == true
+        ->  % only the planners posted answer this frame: the other
+            % robots' wheels are worked out while those planners think
+            partition(posted_mate(Posted), World.mates, Waiting, Others),
+            foldl(robot_wheels(World, Beliefs, Desires, []), Others,
+                  []-State02, Wheels1-State03),
+            planners_actions(World.seq, Posted, State03, State04, Actions),
+            foldl(robot_wheels(World, Beliefs, Desires, Actions), Waiting,
+                  Wheels1-State04, Wheels2-State)
+        ;   planners_actions(World.seq, Posted, State02, State03, Actions),
+            foldl(robot_wheels(World, Beliefs, Desires, Actions), World.mates,
+                  []-State03, Wheels2-State)
+        )
     ;   Desires = [],
-        Actions = [],
-        State1 = State0
+        foldl(robot_wheels(World, Beliefs, Desires, []), World.mates,
+              []-State0, Wheels2-State)
     ),
-    foldl(robot_wheels(World, Beliefs, Desires, Actions), World.mates,
-          []-State1, Wheels0-State),
-    reverse(Wheels0, Wheels).
+    % the commands in the order of the frame's robots
+    findall(W, ( member(robot(_, Id, _, _, _, _, _, _), World.mates),
+                 member(W, Wheels2),
+                 W.id == Id
+               ),
+            Wheels).
+
+posted_mate(Posted, robot(Name, _, _, _, _, _, _, _)) :-
+    memberchk(Name, Posted).
 
 robot_wheels(World, Beliefs, Desires, Actions,
              robot(Name, Id, _, _, _, _, _, _), Ws0-State0, [W|Ws0]-State) :-
@@ -686,10 +705,12 @@ robot_perception(percept(Own, Goal), Given, Own, Desired) :-
 %   Post each planner of the side the beliefs that bear on its goal (its
 %   own cell; for a goal on the ball also the ball, whether it carries
 %   it, and the opponents) and its desire from Desires (Name-Goal). A
-%   planner whose perception is the one it had last, and whose robot (in
-%   Busy) is still executing the intention it gave, or whose goal holds
-%   (settled), is not posted: at the grain of cells nothing has happened
-%   for it to plan about. Posted are the names posted.
+%   planner is not posted when, at the grain of cells, nothing has
+%   happened for it to plan about (unchanged_for/5): its goal is the one
+%   it had last and either its perception is too, with its robot (in
+%   Busy) still executing the intention it gave or its goal holding
+%   (settled), or its robot is executing its intention and has only moved
+%   on its way. Posted are the names posted.
 planners_post(Seq, Beliefs, Desires, Busy, Posted, State00, State) :-
     reposts(State00, State0),
     Side = State0.side,
@@ -707,11 +728,7 @@ post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
     ),
     robot_beliefs(Name, Goal, Beliefs, Own),
     (   memberchk(Name-Percept, Last0),
-        Percept == Own-Goal,
-        (   memberchk(Name, Busy)
-        ->  true
-        ;   memberchk(Name, Settled)
-        )
+        unchanged_for(Name, Busy, Settled, Percept, Own-Goal)
     ->  Last = Last0,
         Posted = Posted0
     ;   planner_post(Side-Name, Seq, percept(Own, Goal)),
@@ -722,6 +739,37 @@ post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
         Last = [Name-(Own-Goal)|Last1],
         Posted = [Name|Posted0]
     ).
+
+%!  unchanged_for(+Name, +Busy, +Settled, +Posted, +Now) is semidet.
+%
+%   Now (Beliefs-Goal) tells Name's planner nothing its last perception
+%   Posted did not: the same goal, and the same beliefs while Name is
+%   busy or settled, or beliefs that differ from Posted only by Name's
+%   progress while it is busy (under_way/3). A move, grab or dribble
+%   under way changes the robot's cell (and a dribble the ball's) every
+%   few frames; that is the intention being executed, not news, and the
+%   intention's own end (achieved, timed out, ball lost) ends Busy.
+unchanged_for(Name, Busy, Settled, Own0-Goal0, Own-Goal) :-
+    Goal0 == Goal,
+    (   Own0 == Own
+    ->  (   memberchk(Name, Busy)
+        ->  true
+        ;   memberchk(Name, Settled)
+        )
+    ;   memberchk(Name, Busy),
+        under_way(Name, Own0, Own)
+    ).
+
+%   The beliefs Own0 and Own agree but for where Name is and, when Name
+%   carries the ball in both, where the ball is.
+under_way(Name, Own0, Own) :-
+    exclude(progress_belief(Name, Own0), Own0, Rest0),
+    exclude(progress_belief(Name, Own), Own, Rest),
+    Rest0 == Rest.
+
+progress_belief(Name, _, waiting_at(Name, _)).
+progress_belief(Name, Own, waiting_at(ball, _)) :-
+    memberchk(carrying(Name, ball), Own).
 
 %   A goal was added (add_goal/2): post Robot's planner this frame even
 %   if its perception is the one it had. Asked for by a control message,

@@ -135,4 +135,22 @@ test(small_league_defenders_outside_the_goal_area,
     assertion(C == GC),
     assertion(GC == 3).
 
+test(steady_places_kept_within_a_cell) :-
+    Previous = [meli-carrying(meli, ball), kechu-waiting_at(kechu, cell(10, 5)),
+                epu-waiting_at(epu, cell(6, 8)), kula-waiting_at(kula, cell(4, 12))],
+    Now = [meli-carrying(meli, ball), kechu-waiting_at(kechu, cell(11, 6)),
+           epu-waiting_at(epu, cell(8, 8)), kula-carrying(kula, ball)],
+    steady_desires(Previous, meli, Now, Steady),
+    % a neighbour (diagonal too) keeps the old place; two cells away or
+    % a different goal do not
+    assertion(Steady == [meli-carrying(meli, ball), kechu-waiting_at(kechu, cell(10, 5)),
+                         epu-waiting_at(epu, cell(8, 8)), kula-carrying(kula, ball)]).
+
+test(steady_never_holds_the_chaser_back) :-
+    steady_desires([meli-waiting_at(meli, cell(9, 12))], meli,
+                   [meli-waiting_at(meli, cell(10, 12))], Steady),
+    assertion(Steady == [meli-waiting_at(meli, cell(10, 12))]),
+    steady_desires([], none, [epu-waiting_at(epu, cell(3, 3))], Steady2),
+    assertion(Steady2 == [epu-waiting_at(epu, cell(3, 3))]).
+
 :- end_tests(goalgen).
