@@ -410,6 +410,10 @@ smallest_positive(T1, T2, T) :-
         T = T2
     ).
 
+%   The last aim worked out, for the situation Key: every player of a
+%   team that goes for the ball in a frame aims at the same point.
+:- thread_local shot_aim/2.
+
 %!  shot_target(+World, +Robot, -Point) is det.
 %
 %   The point of the opponent goal mouth to shoot at: of three aim
@@ -420,15 +424,22 @@ shot_target(World, _Robot, point(GX, AY)) :-
     centro_arco_contrario(_, point(GX, GY)),
     geo(goal_width_m, 0.4, GW),
     World.ball = ball(BX, BY, _, _),
-    Off is GW*0.3,
-    findall(Clear-Yi,
-            ( member(K, [0.0, 1.0, -1.0]),
-              Yi is GY + K*Off,
-              clearance(World, BX, BY, GX, Yi, Clear)
-            ),
-            Cands),
-    msort(Cands, Sorted),
-    last_pair(Sorted, _-AY).
+    Key = aim(GX, GY, GW, BX, BY, World.opps),
+    (   shot_aim(Key0, AY0),
+        Key0 == Key
+    ->  AY = AY0
+    ;   Off is GW*0.3,
+        findall(Clear-Yi,
+                ( member(K, [0.0, 1.0, -1.0]),
+                  Yi is GY + K*Off,
+                  clearance(World, BX, BY, GX, Yi, Clear)
+                ),
+                Cands),
+        msort(Cands, Sorted),
+        last_pair(Sorted, _-AY),
+        retractall(shot_aim(_, _)),
+        assertz(shot_aim(Key, AY))
+    ).
 
 last_pair([P], P) :- !.
 last_pair([_|Ps], P) :-
