@@ -228,11 +228,18 @@ point_distance(X0, Y0, X1, Y1, D) :-
 cell_in_own_field(cell(C, R)) :-
     grid_size(Cols, Rows),
     Half is Cols // 2,
-    C in 1..Half,
-    R in 1..Rows,
-    (   ground(C-R)
-    ->  true
-    ;   label([C, R])
+    (   integer(C),
+        integer(R)
+    ->  % the goal generator asks this of known cells many times a
+        % frame: no constraint to post and take down
+        between(1, Half, C),
+        between(1, Rows, R)
+    ;   C in 1..Half,
+        R in 1..Rows,
+        (   ground(C-R)
+        ->  true
+        ;   label([C, R])
+        )
     ).
 
 %!  centro_arco_propio(-Cell, -Point) is det.
