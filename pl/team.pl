@@ -322,7 +322,7 @@ run_with_socket(Side, Strategy, Name, Socket, Options, Stats) :-
     State0 = ctl{side:Side, strategy:Strategy, name:Name, socket:Socket,
                  options:Options, sync:Sync, players:[],
                  memory:Memory, chaser:none, desires:[], intentions:[],
-                 posted:[], settled:[], gc0:GC0-GCMs0, last_answer:none,
+                 posted:[], settled:[], replanning:[], gc0:GC0-GCMs0, last_answer:none,
                  deliberating:false, last_msg:Now, last_hello:0.0,
                  stats:Stats0},
     setup_call_cleanup(
@@ -715,12 +715,13 @@ planners_post(Seq, Beliefs, Desires, Busy, Posted, State00, State) :-
     reposts(State00, State0),
     Side = State0.side,
     findall(Name, current_planner(Side-Name), Names),
-    foldl(post_one(Side, Seq, Beliefs, Desires, Busy, State0.settled),
+    foldl(post_one(Side, Seq, Beliefs, Desires, Busy,
+                   marks(State0.settled, State0.replanning)),
           Names, State0.posted-[], Last-Posted0),
     reverse(Posted0, Posted),
     State = State0.put(posted, Last).
 
-post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
+post_one(Side, Seq, Beliefs, Desires, Busy, Marks, Name,
          Last0-Posted0, Last-Posted) :-
     (   memberchk(Name-Goal, Desires)
     ->  true
@@ -728,7 +729,7 @@ post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
     ),
     robot_beliefs(Name, Goal, Beliefs, Own),
     (   memberchk(Name-Percept, Last0),
-        unchanged_for(Name, Busy, Settled, Percept, Own-Goal)
+        unchanged_for(Name, Busy, Marks, Percept, Own-Goal)
     ->  Last = Last0,
         Posted = Posted0
     ;   planner_post(Side-Name, Seq, percept(Own, Goal)),
@@ -740,7 +741,7 @@ post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
         Posted = [Name|Posted0]
     ).
 
-%!  unchanged_for(+Name, +Busy, +Settled, +Posted, +Now) is semidet.
+%!  unchanged_for(+Name, +Busy, +Marks, +Posted, +Now) is semidet.
 %
 %   Now (Beliefs-Goal) tells Name's planner nothing its last perception
 %   Posted did not: the same goal, and the same beliefs while Name is
@@ -749,8 +750,12 @@ post_one(Side, Seq, Beliefs, Desires, Busy, Settled, Name,
 %   under way changes the robot's cell (and a dribble the ball's) every
 %   few frames; that is the intention being executed, not news, and the
 %   intention's own end (achieved, timed out, ball lost) ends Busy.
-unchanged_for(Name, Busy, Settled, Own0-Goal0, Own-Goal) :-
+%   Marks is marks(Settled, Replanning): a planner whose repair has just
+%   failed (answer `replan`) holds a fresh plan it has not searched yet,
+%   so it is always posted.
+unchanged_for(Name, Busy, marks(Settled, Replanning), Own0-Goal0, Own-Goal) :-
     Goal0 == Goal,
+    \+ memberchk(Name, Replanning),
     (   Own0 == Own
     ->  (   memberchk(Name, Busy)
         ->  true
@@ -817,7 +822,16 @@ planners_actions(Seq, Posted, State0, State, Actions) :-
     ;   planner_take_answers(Q, Answers)
     ),
     foldl(note_settled, Answers, State0.settled-Actions, Settled-[]),
-    State = State0.put(settled, Settled).
+    findall(Name, member(_-Name-answer(_, replan), Answers), Failed),
+    foldl(note_replanning(Answers), State0.replanning, Failed, Replanning),
+    State = State0.put(_{settled:Settled, replanning:Replanning}).
+
+%   Still replanning: a planner that has not answered since its `replan`.
+note_replanning(Answers, Name, R0, R) :-
+    (   memberchk(_-Name-_, Answers)
+    ->  R = R0
+    ;   R = [Name|R0]
+    ).
 
 note_settled(_-Name-answer(A, O), Settled0-[Name-A|As], Settled-As) :-
     (   selectchk(Name, Settled0, Settled1)
