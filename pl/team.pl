@@ -48,8 +48,10 @@ Each frame the controller (the paper's agent cycle):
        (perceptions.pl), skipping with a logged reason a frame it cannot
        read;
     2. gives every field player one goal consistent with its mates'
-       (goalgen.pl) and posts each planner its perception and goal (a
-       queue of one: the newest perception replaces an unread one);
+       (goalgen.pl, with the hysteresis of steady_desires/4) and posts
+       each planner its perception and goal (a queue of one: the newest
+       perception replaces an unread one) when they tell it something
+       new (unchanged_for/5);
     3. takes whatever action each planner has chosen: a fresh action
        becomes the robot's intention, which it keeps executing until its
        effects hold, it times out, or a newer action replaces it; a robot
@@ -63,7 +65,8 @@ Two ways to run: asynchronous (planners run freely, the controller never
 waits for them: real time) and synchronous (`sync(true)`, for lockstep
 matches): each frame's command waits for every planner's answer to that
 frame's perception, and planning budgets are counted in search nodes,
-so the same seed gives the same match.
+so the same seed gives the same match. There the robots whose planner
+was not posted get their wheels while the posted planners think.
 
 A simulator that goes silent is greeted again with `hello` every 0.6 s,
 so a restarted simulator gets the team back within a second; ZeroMQ
