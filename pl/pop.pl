@@ -11,13 +11,13 @@
             op(1150, xfx, <<)
           ]).
 :- use_module(library(apply), [foldl/4, include/3, exclude/3, maplist/3]).
-:- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4, reverse/2, clumped/2]).
-:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, map_assoc/3, assoc_to_keys/2, assoc_to_values/2, list_to_assoc/2]).
+:- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4, reverse/2]).
+:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, list_to_assoc/2]).
 :- use_module(library(aggregate), [aggregate_all/3]).
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
 :- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
 :- use_module(library(ordsets), [ord_union/3, list_to_ord_set/2]).
-:- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
+:- use_module(library(pairs), [pairs_values/2, pairs_keys_values/3, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
 :- use_module(library(debug), [debug/3]).
@@ -374,7 +374,7 @@ keyed_by_predecessors(Os, act(N, A), k(Count, N)-act(N, A)) :-
 complete_plan(Domain, Plan) :-
     Plan = plan(_, _, _, [], DC),
     check_constraints(DC, _),
-    all_threats(ctx(Domain, _, _, _, _), Plan, []).
+    all_threats(ctx(Domain, _, _, _, _, _), Plan, []).
 
 %!  condition_kind(+Domain, +Condition, -Kind) is det.
 %
@@ -386,29 +386,59 @@ complete_plan(Domain, Plan) :-
 
 condition_kind(Domain, Condition, Kind) :-
     domain_kinds(Domain, [], Kinds),
-    classify(ctx(Domain, Kinds, _, _, _), Condition, Kind).
+    classify(ctx(Domain, Kinds, _, _, _, none), Condition, Kind).
 
                  /*******************************
                  *           CONTEXT            *
                  *******************************/
 
-%   ctx(Domain, Kinds, StartIndex, Heuristic, Memo)
+%   ctx(Domain, Kinds, StartIndex, Heuristic, Memo, Rules)
 %   Everything fixed for one planning call: the condition kinds by
-%   predicate, the start atoms by predicate, the h_add costs and the
-%   memo of static-relation solutions.
+%   predicate, the start atoms by predicate, the h_add costs, the
+%   memo of static-relation solutions and the static rules compiled for
+%   the domain (static_rules/4), or `none`.
+%
+%   What depends on the domain alone (the domain check, the kinds its
+%   clauses give, its static rules, its action schemas and their
+%   triggers) is the larger
+%   part of building a context for the small problems the soccer
+%   planners solve every frame, so it is kept between calls, per thread
+%   (planner threads then share nothing and need no lock), in
+%   domain_cache/4, static_rule/3 and schema_cache/5.  An entry is valid while its
+%   stamp is: the generation of the last change to each predicate the
+%   entry was read from (domain_stamp/2).  Domains are (re)loaded and
+%   changed at run time (PDDL tasks, tests), and a stamp sees every
+%   assert, retract, reconsult and abolish.  A stamp cannot see what a
+%   rule's body reads, so a domain whose preconditions/2, `<-` or
+%   static/1 clauses are not all facts is never cached (static relations
+%   and tests are proved per call, so `<<` rules are no obstacle).
+
+:- thread_local
+    domain_cache/4,                     % Domain, Stamp, Kinds, Rules
+    static_rule/3,                      % RulesId, Head, BodyGoals
+    schema_cache/5.                     % Domain, Stamp, ExtraFluents, Tests, Schemas
+
+%   The most domains a thread keeps: each PDDL task is a domain module
+%   of its own, and a bench loads hundreds.
+domain_cache_size(16).
 
 make_context(Domain, State, Plan0, Ctx) :-
     check_domain(Domain),
+    domain_stamp(Domain, Stamp),
+    checked_domain_kinds(Domain, Stamp, DomainKinds, Rules),
     must_be(list(callable), State),
-    domain_kinds(Domain, State, Kinds),
-    Ctx = ctx(Domain, Kinds, Start, H, Memo),
+    state_kinds(State, DomainKinds, Extra, Kinds),
+    Ctx = ctx(Domain, Kinds, Start, H, Memo, Rules),
     trie_new(Memo),
     index_atoms(State, Start),
     check_agenda(Ctx, Plan0),
-    relaxed_costs(Ctx, State, H).
+    domain_schemas(Ctx, Stamp, Extra, Schemas),
+    relaxed_costs(Ctx, Schemas, State, H).
 
-ctx_domain(ctx(D, _, _, _, _), D).
+ctx_domain(ctx(D, _, _, _, _, _), D).
 
+%   What is checked on every call (cheap); the rest of the domain check
+%   is done with the kinds, once per stamp.
 check_domain(Domain) :-
     must_be(atom, Domain),
     (   current_module(Domain)
@@ -419,10 +449,78 @@ check_domain(Domain) :-
            (   current_predicate(Domain:PI)
            ->  true
            ;   existence_error(procedure, Domain:PI)
+           )).
+
+%   The kinds Domain's clauses give, after checking that every action
+%   that adds something has preconditions, and its compiled static
+%   rules.
+checked_domain_kinds(Domain, Stamp, Kinds, Rules) :-
+    (   domain_cache(Domain, Stamp, Kinds0, Rules0)
+    ->  Kinds = Kinds0,
+        Rules = Rules0
+    ;   forall(clause(Domain:achieves(A, _), _),
+               must_have_preconditions(Domain, A)),
+        domain_kinds(Domain, [], Kinds),
+        forget_domain(Domain),
+        (   cacheable_domain(Domain)
+        ->  static_rules(Domain, Kinds, Rules),
+            remember_domain(Domain, Stamp, Kinds, Rules)
+        ;   Rules = none
+        )
+    ).
+
+%   stamp(Generation, ...) of the predicates a cache entry is read from;
+%   `none` for one that is not defined.  current_predicate/1 comes first
+%   because predicate_property/2 would try to autoload a missing one.
+domain_stamp(Domain, Stamp) :-
+    Stamp = stamp(G1, G2, G3, G4, G5, G6),
+    predicate_generation(Domain, preconditions(_, _), G1),
+    predicate_generation(Domain, achieves(_, _), G2),
+    predicate_generation(Domain, deletes(_, _), G3),
+    predicate_generation(Domain, (_ << _), G4),
+    predicate_generation(Domain, (_ <- _), G5),
+    predicate_generation(Domain, static(_), G6).
+
+predicate_generation(Domain, Head, G) :-
+    functor(Head, Name, Arity),
+    (   current_predicate(Domain:Name/Arity),
+        predicate_property(Domain:Head, last_modified_generation(G0))
+    ->  G = G0
+    ;   G = none
+    ).
+
+%   A new entry replaces the domain's old ones (forget_domain/1); the
+%   oldest domain goes when the thread has too many.
+remember_domain(Domain, Stamp, Kinds, Rules) :-
+    domain_cache_size(Max),
+    (   aggregate_all(count, domain_cache(_, _, _, _), N),
+        N >= Max,
+        domain_cache(Oldest, _, _, _)
+    ->  forget_domain(Oldest)
+    ;   true
+    ),
+    assertz(domain_cache(Domain, Stamp, Kinds, Rules)).
+
+forget_domain(Domain) :-
+    forall(retract(domain_cache(Domain, _, _, Rules)),
+           (   Rules = rules(Id, _)
+           ->  retractall(static_rule(Id, _, _))
+           ;   true
            )),
-    % every action that adds something must have preconditions
-    forall(clause(Domain:achieves(A, _), _),
-           must_have_preconditions(Domain, A)).
+    retractall(schema_cache(Domain, _, _, _, _)).
+
+cacheable_domain(Domain) :-
+    facts_only(Domain, (_ << _)),
+    facts_only(Domain, preconditions(_, _)),
+    facts_only(Domain, (_ <- _)),
+    facts_only(Domain, static(_)).
+
+facts_only(Domain, Head) :-
+    functor(Head, Name, Arity),
+    (   current_predicate(Domain:Name/Arity)
+    ->  forall(clause(Domain:Head, Body), Body == true)
+    ;   true
+    ).
 
 check_agenda(Ctx, plan(_, _, _, Agenda, _)) :-
     forall(member(goal(C, _), Agenda),
@@ -439,6 +537,27 @@ domain_kinds(Domain, State, Kinds) :-
     append([Statics1, Statics2, Derived, Fluents1, Fluents2], Pairs),
     empty_assoc(Kinds0),
     foldl(put_kind, Pairs, Kinds0, Kinds).
+
+%   The kinds of a call: the domain's, and the predicates of State atoms
+%   the domain does not classify (Extra, ordered) as fluents, as
+%   domain_kinds/3 would give them.
+state_kinds(State, DomainKinds, Extra, Kinds) :-
+    state_extra_fluents(State, DomainKinds, Extra0),
+    (   Extra0 == []
+    ->  Extra = [],
+        Kinds = DomainKinds
+    ;   sort(Extra0, Extra),
+        foldl([PI, K0, K]>>put_assoc(PI, K0, fluent, K), Extra, DomainKinds, Kinds)
+    ).
+
+state_extra_fluents([], _, []).
+state_extra_fluents([S|Ss], Kinds, Extra) :-
+    pi_of(S, PI),
+    (   get_assoc(PI, Kinds, _)
+    ->  Extra = Extra1
+    ;   Extra = [PI|Extra1]
+    ),
+    state_extra_fluents(Ss, Kinds, Extra1).
 
 %   The first kind found for a predicate wins: static, derived, fluent.
 put_kind(PI-Kind, Kinds0, Kinds) :-
@@ -503,7 +622,7 @@ index_atom(Atom, I0, I) :-
     ;   put_assoc(PI, I0, [Atom], I)
     ).
 
-start_atom(ctx(_, _, Start, _, _), P, Atom) :-
+start_atom(ctx(_, _, Start, _, _, _), P, Atom) :-
     pi_of(P, PI),
     get_assoc(PI, Start, Atoms),
     member(Atom, Atoms).
@@ -539,12 +658,101 @@ static_solutions(Ctx, Goal, Sols) :-
 
 prove_static(Ctx, Goal) :-
     ctx_domain(Ctx, Domain),
-    (   current_predicate(Domain:(<<)/2),
+    arg(6, Ctx, Rules),
+    (   Rules = rules(Id, PIs),
+        pi_of(Goal, PI),
+        get_assoc(PI, PIs, _)
+    ->  (   \+ \+ static_rule(Id, Goal, _)
+        ->  static_rule(Id, Goal, Goals),
+            prove_goals(Goals, Ctx)
+        ;   Domain:Goal
+        )
+    ;   current_predicate(Domain:(<<)/2),
         \+ \+ clause(Domain:(Goal << _), _)
     ->  Domain:(Goal << Body),
         prove_body(Ctx, Body)
     ;   Domain:Goal
     ).
+
+%   A proof of a static relation runs through the conjuncts of its
+%   rules, each of them classified (prove_body/2) again and again: the
+%   soccer domain's rules enumerate the waypoints, and the look-ups cost
+%   more than the proof.  Rules is rules(Id, PIs): the `<<` clauses of
+%   the predicates PIs are static_rule(Id, Head, Goals) facts, in clause
+%   order, Goals their conjuncts classified once, as prove_body/2 would:
+%   neq(X, Y), static(Goal) or call(Domain:Goal).  Only predicates with
+%   a rule whose body is more than `true` are compiled (a PDDL domain's
+%   thousands of facts are proved as well by calling them), and none
+%   with a conjunct unbound in the clause (known only once it runs).
+static_rules(Domain, Kinds, Rules) :-
+    (   current_predicate(Domain:(<<)/2)
+    ->  findall(PI, ( clause(Domain:(H << B), true),
+                      B \== true,
+                      nonvar(H),
+                      pi_of(H, PI)
+                    ),
+                PIs0),
+        sort(PIs0, PIs1),
+        include(compilable_static(Domain), PIs1, PIs)
+    ;   PIs = []
+    ),
+    (   PIs == []
+    ->  Rules = none
+    ;   flag(pop_static_rules, Id, Id + 1),
+        forall(( member(N/A, PIs),
+                 functor(H, N, A),
+                 clause(Domain:(H << B), true)
+               ),
+               (   body_goals(B, Domain, Kinds, Goals),
+                   assertz(static_rule(Id, H, Goals))
+               )),
+        pairs_keys_values(Pairs, PIs, PIs),
+        list_to_assoc(Pairs, PIAssoc),
+        Rules = rules(Id, PIAssoc)
+    ).
+
+compilable_static(Domain, N/A) :-
+    functor(H, N, A),
+    forall(clause(Domain:(H << B), true),
+           bound_conjuncts(B)).
+
+bound_conjuncts(B) :-
+    (   var(B)
+    ->  fail
+    ;   B = (X, Y)
+    ->  bound_conjuncts(X),
+        bound_conjuncts(Y)
+    ;   true
+    ).
+
+body_goals(true, _, _, []) :-
+    !.
+body_goals((A, B), Domain, Kinds, Goals) :-
+    !,
+    body_goals(A, Domain, Kinds, As),
+    body_goals(B, Domain, Kinds, Bs),
+    append(As, Bs, Goals).
+body_goals(Goal, Domain, Kinds, [G]) :-
+    (   Goal = (X \= Y)
+    ->  G = neq(X, Y)
+    ;   pi_of(Goal, PI),
+        get_assoc(PI, Kinds, static)
+    ->  G = static(Goal)
+    ;   G = call(Domain:Goal)
+    ).
+
+prove_goals([], _).
+prove_goals([G|Gs], Ctx) :-
+    prove_goal(G, Ctx),
+    prove_goals(Gs, Ctx).
+
+prove_goal(neq(X, Y), _) :-
+    X \= Y.
+prove_goal(static(Goal), Ctx) :-
+    static_solutions(Ctx, Goal, Sols),
+    member(Goal, Sols).
+prove_goal(call(Goal), _) :-
+    call(Goal).
 
 prove_body(_, true) :-
     !.
@@ -577,82 +785,68 @@ body_conditions(C, [C]).
                  *         HEURISTIC            *
                  *******************************/
 
-%!  relaxed_costs(+Ctx, +State, -H) is det.
+%!  relaxed_costs(+Ctx, +Schemas, +State, -H) is det.
 %
-%   H = h(Costs, ByPI): the h_add cost of every atom reachable from State
-%   when deletes are ignored (Costs, ground atom -> cost) and, for each
-%   predicate, its atoms cheapest first (ByPI).  A generalised Dijkstra:
-%   an atom's cost is final when it leaves the queue; an action instance
-%   is formed when its last precondition becomes final, costs 1 + the sum
-%   of its preconditions' costs, and offers that cost to its effects.
+%   H = h(Costs, ByPI, Actions, Achievers): the h_add cost of every atom
+%   reachable from State when deletes are ignored (Costs, a trie from
+%   ground atom to cost) and, for each predicate, its atoms cheapest
+%   first (ByPI, an assoc).  A generalised Dijkstra: an atom's cost is
+%   final when it leaves the queue; an action instance is formed when
+%   its last precondition becomes final, costs 1 + the sum of its
+%   preconditions' costs, and offers that cost to its effects.  Costs,
+%   the set of instances and the achiever counts do not depend on the
+%   order in which atoms of equal cost leave the queue, nor does any
+%   use of ByPI (each takes the least cost, or all atoms, of a pattern).
+%
+%   The maps the pass updates per atom and per instance are tries (one
+%   C call per look-up or insertion, where an assoc costs a Prolog
+%   descent and rebuild); the costs are small integers, so the queue
+%   holds each atom only when its offered cost improves.
 
-relaxed_costs(Ctx, State, h(Costs, ByPI, Actions, Achievers)) :-
-    findall(Schema, action_schema(Ctx, Schema), Schemas),
-    schema_triggers(Schemas, Triggers),
+relaxed_costs(Ctx, Schemas, State, h(Costs, ByPI, Actions, Achievers)) :-
+    Schemas = schemas(Free, Triggers),
+    trie_new(Costs),
+    trie_new(Best),
+    trie_new(Done),
+    trie_new(Achievers),
+    % a ground precondition can be looked up by itself in Costs unless
+    % some atom of the state has variables (it would unify, not match)
+    (   ground(State)
+    ->  Lookup = trie
+    ;   Lookup = scan
+    ),
+    R = relax(Ctx, Triggers, Costs, Best, Done, Achievers, Lookup),
     empty_heap(Q0),
-    foldl(queue_atom(0), State, Q0, Q1),
-    empty_assoc(E),
-    foldl(free_action(Ctx), Schemas, Q1-E, Q2-Done0),
-    dijkstra(Q2, Ctx, Triggers, E, E, Done0, Costs, ByPI0, Done),
-    % atoms became final cheapest first and were pushed on the front
-    map_assoc(reverse, ByPI0, ByPI),
-    assoc_to_keys(Done, Instances),
-    index_instances(Instances, Actions),
-    assoc_to_values(Done, Effects),
-    achiever_counts(Effects, Achievers).
+    foldl(offer_atom(R, 0), State, Q0, Q1),
+    foldl(free_action(R), Free, Q1-[], Q2-Instances0),
+    dijkstra(R, Q2, [], Instances0, Final, Instances),
+    final_by_pi(Final, ByPI),
+    instance_index(Instances, Actions).
 
-%   Actions: the ground instances by predicate (key PI) and by predicate,
-%   argument position and ground argument value (key PI-I-V), each list
-%   with its length, so a step is matched against the fewest candidates.
-index_instances(Instances, Actions) :-
-    findall(Key-A, ( member(A, Instances),
-                     instance_key(A, Key)
-                   ),
-            Pairs),
-    msort(Pairs, Sorted),
-    group_pairs_by_key(Sorted, Groups),
-    findall(Key-(Len-As), ( member(Key-As, Groups),
-                            length(As, Len)
-                          ),
-            Entries),
-    list_to_assoc(Entries, Actions).
-
-instance_key(A, PI) :-
-    pi_of(A, PI).
-instance_key(A, PI-I-V) :-
-    compound(A),
-    pi_of(A, PI),
-    arg(I, A, V),
-    ground(V).
-
-%   The candidate instances for A: the shortest list among its keys.
-instance_candidates(Actions, A, Candidates) :-
-    pi_of(A, PI),
-    get_assoc(PI, Actions, Len0-All),
-    findall(0-Key, ( compound(A),
-                     arg(I, A, V),
-                     ground(V),
-                     Key = PI-I-V
-                   ),
-            Keys),
-    foldl(shorter_candidates(Actions), Keys, Len0-All, _-Candidates).
-
-shorter_candidates(Actions, _-Key, Len0-C0, Len-C) :-
-    (   get_assoc(Key, Actions, Len1-C1)
-    ->  (   Len1 < Len0
-        ->  Len-C = Len1-C1
-        ;   Len-C = Len0-C0
+%   schemas(Free, Triggers) for the call's kinds: Free the
+%   fa(Action, Checks, Effects) of the schemas with no fluent
+%   precondition, Triggers an assoc from predicate to the
+%   trig(Action, Atom, OtherFluents, Checks, Effects) of every fluent
+%   precondition Atom of every schema, so a newly final atom wakes only
+%   the schemas it can take part in.  Effects (schema_effects/3) are
+%   what an instance adds.  Tests are the test conditions the schemas
+%   were classified with: an entry is only used while they are still
+%   defined.
+domain_schemas(Ctx, Stamp, Extra, Schemas) :-
+    ctx_domain(Ctx, Domain),
+    (   schema_cache(Domain, Stamp, Extra, Tests, Schemas0),
+        forall(member(T, Tests), predicate_property(Domain:T, defined))
+    ->  Schemas = Schemas0
+    ;   findall(Schema, action_schema(Ctx, Schema), List),
+        schema_tests(List, Tests),
+        schema_triggers(Domain, List, Free, Triggers),
+        Schemas = schemas(Free, Triggers),
+        (   domain_cache(Domain, Stamp, _, _)
+        ->  retractall(schema_cache(Domain, _, Extra, _, _)),
+            assertz(schema_cache(Domain, Stamp, Extra, Tests, Schemas))
+        ;   true
         )
-    ;   Len-C = 0-[]
     ).
-
-%   Achievers: ground atom -> how many reachable ground actions add it,
-%   from the effects of each instance (the values of Done).
-achiever_counts(Effects, Achievers) :-
-    append(Effects, Es),
-    msort(Es, Sorted),
-    clumped(Sorted, Counts),
-    list_to_assoc(Counts, Achievers).
 
 %   schema(Action, Fluents, Checks): one way to apply Action, its derived
 %   preconditions expanded, split into fluents and the rest.
@@ -677,113 +871,309 @@ expand_conditions(Ctx, [C|Cs], Fs, Ks) :-
         expand_conditions(Ctx, Cs, Fs, Ks1)
     ).
 
-%   Triggers: predicate -> list of t(Schema, Position) for every fluent
-%   precondition, so a newly final atom wakes only the schemas it can
-%   take part in.
-schema_triggers(Schemas, Triggers) :-
-    findall(PI-t(S, I),
-            ( member(S, Schemas),
-              S = schema(_, Fs, _),
-              nth1(I, Fs, F),
-              pi_of(F, PI)
-            ),
-            Pairs),
-    empty_assoc(E),
-    foldl([PI-T, A0, A]>>( get_assoc(PI, A0, Ts)
-                          -> put_assoc(PI, A0, [T|Ts], A)
-                          ;  put_assoc(PI, A0, [T], A)
-                          ),
-          Pairs, E, Triggers).
+schema_tests(Schemas, Tests) :-
+    findall(T, ( member(schema(_, _, Ks), Schemas),
+                 member(test-C, Ks),
+                 functor(C, N, A),
+                 functor(T, N, A)
+               ),
+            Tests0),
+    sort(Tests0, Tests).
 
-free_action(Ctx, schema(A0, Fs0, Ks0), Q0-Done0, Q-Done) :-
-    (   Fs0 == []
-    ->  findall(A-1, ( copy_term(A0-Ks0, A-Ks),
-                       relaxed_checks(Ctx, Ks)
+schema_triggers(Domain, Schemas, Free, Triggers) :-
+    (   facts_only(Domain, achieves(_, _))
+    ->  findall(A-E, clause(Domain:achieves(A, E), true), Achieves)
+    ;   Achieves = rules
+    ),
+    findall(fa(A, Ks, Effects),
+            ( member(schema(A, [], Ks), Schemas),
+              schema_effects(Achieves, A, Effects)
+            ),
+            Free),
+    findall(PI-Trig, ( member(S, Schemas),
+                       schema_trigger(Achieves, S, PI, Trig)
                      ),
-                Instances),
-        foldl(offer_instance(Ctx), Instances, Q0-Done0, Q-Done)
-    ;   Q = Q0,
-        Done = Done0
+            Pairs),
+    keysort(Pairs, Sorted),
+    group_pairs_by_key(Sorted, Groups),
+    list_to_assoc(Groups, Triggers).
+
+%   Each trigger is a copy of its schema of its own: the Dijkstra copies
+%   a trigger, not the schema, when an atom wakes it.
+schema_trigger(Achieves, schema(A0, Fs0, Ks0), PI, trig(A, F, Others, Ks, Effects)) :-
+    copy_term(schema(A0, Fs0, Ks0), schema(A, Fs, Ks)),
+    schema_effects(Achieves, A, Effects),
+    nth1(_, Fs, F, Others),
+    pi_of(F, PI).
+
+%   Effects is effects(Es), Es the effects of Action in the order of
+%   the achieves/2 facts (Achieves, as A-E pairs), sharing Action's
+%   variables, so that an instance's effects are bound with it: what
+%   calling achieves/2 on each instance would give, when every fact that
+%   applies to some instance of Action applies to all of them (its
+%   action subsumes Action).  Otherwise, or when achieves/2 has rules
+%   (Achieves = rules), Effects is `call`: ask achieves/2 per instance.
+schema_effects(rules, _, call).
+schema_effects(Achieves, A, Effects) :-
+    Achieves \== rules,
+    (   schema_effect_list(Achieves, A, Es)
+    ->  Effects = effects(Es)
+    ;   Effects = call
     ).
 
-dijkstra(Q0, Ctx, Triggers, Costs0, ByPI0, Done0, Costs, ByPI, Done) :-
+schema_effect_list([], _, []).
+schema_effect_list([A1-E1|Achieves], A, Es) :-
+    (   \+ A1 \= A
+    ->  subsumes_term(A1, A),
+        copy_term(A1-E1, A-E),
+        Es = [E|Es1]
+    ;   Es = Es1
+    ),
+    schema_effect_list(Achieves, A, Es1).
+
+%   R = relax(Ctx, Triggers, Costs, Best, Done, Achievers, Lookup):
+%   Best the least cost each atom was offered, Done the ground instances
+%   formed with their least cost so far.  Final collects the atoms as
+%   they become final, Atom-Cost, the last first.
+dijkstra(R, Q0, Final0, Is0, Final, Is) :-
     (   get_from_heap(Q0, C, Atom, Q1)
-    ->  (   get_assoc(Atom, Costs0, _)
-        ->  dijkstra(Q1, Ctx, Triggers, Costs0, ByPI0, Done0, Costs, ByPI, Done)
-        ;   put_assoc(Atom, Costs0, C, Costs1),
-            index_cost(Atom, C, ByPI0, ByPI1),
+    ->  arg(3, R, Costs),
+        (   trie_lookup(Costs, Atom, _)
+        ->  dijkstra(R, Q1, Final0, Is0, Final, Is)
+        ;   trie_insert(Costs, Atom, C),
             pi_of(Atom, PI),
+            arg(2, R, Triggers),
             (   get_assoc(PI, Triggers, Ts)
-            ->  findall(I, woken_instance(Ctx, Ts, Atom, ByPI1, I),
-                        Instances)
-            ;   Instances = []
+            ->  findall(I, woken_instance(R, Ts, Atom, C, I), Woken),
+                foldl(offer_woken(R), Woken, Q1-Is0, Q2-Is1)
+            ;   Q2 = Q1,
+                Is1 = Is0
             ),
-            foldl(offer_instance(Ctx), Instances, Q1-Done0, Q2-Done1),
-            dijkstra(Q2, Ctx, Triggers, Costs1, ByPI1, Done1, Costs, ByPI, Done)
+            dijkstra(R, Q2, [Atom-C|Final0], Is1, Final, Is)
         )
-    ;   Costs = Costs0,
-        ByPI = ByPI0,
-        Done = Done0
+    ;   Final = Final0,
+        Is = Is0
     ).
 
-index_cost(Atom, C, ByPI0, ByPI) :-
+%   ByPI: predicate -> its final atoms, cheapest first.
+final_by_pi(Final, ByPI) :-
+    reverse(Final, InOrder),
+    keyed_by_pi(InOrder, Keyed),
+    keysort(Keyed, Sorted),
+    group_pairs_by_key(Sorted, Groups),
+    list_to_assoc(Groups, ByPI).
+
+keyed_by_pi([], []).
+keyed_by_pi([Atom-C|Final], [PI-(Atom-C)|Keyed]) :-
     pi_of(Atom, PI),
-    (   get_assoc(PI, ByPI0, L)
-    ->  put_assoc(PI, ByPI0, [Atom-C|L], ByPI)
-    ;   put_assoc(PI, ByPI0, [Atom-C], ByPI)
-    ).
+    keyed_by_pi(Final, Keyed).
 
-woken_instance(Ctx, Ts, Atom, ByPI, A-Cost) :-
-    member(t(S0, I), Ts),
-    copy_term(S0, schema(A, Fs, Ks)),
-    nth1(I, Fs, Atom),
-    foldl(final_precondition(ByPI), Fs, 0, Sum),
-    relaxed_checks(Ctx, Ks),
+%   The final atom Atom, of cost C, is precondition Atom of trigger T,
+%   and the other preconditions are final atoms too: looked up in Costs
+%   when ground, else enumerated from it (trie_gen/3 follows the bound
+%   part of the pattern, not every atom of the predicate).
+woken_instance(R, Ts, Atom, C, i(A, Cost, Effects)) :-
+    member(T, Ts),
+    arg(2, T, TriggerAtom),
+    \+ TriggerAtom \= Atom,     % most triggers do not match: copy none of those
+    copy_term(T, trig(A, Atom, Others, Ks, Effects)),
+    foldl(final_precondition(R), Others, C, Sum),
+    arg(1, R, Ctx),
+    relaxed_checks(Ks, Ctx),
     ground(A),
     Cost is Sum + 1.
 
-final_precondition(ByPI, F, S0, S) :-
-    pi_of(F, PI),
-    get_assoc(PI, ByPI, L),
-    member(F-C, L),
+final_precondition(R, F, S0, S) :-
+    arg(3, R, Costs),
+    (   ground(F),
+        arg(7, R, trie)
+    ->  trie_lookup(Costs, F, C)
+    ;   trie_gen(Costs, F, C)
+    ),
     S is S0 + C.
 
 %   In the relaxation a check that cannot be decided yet is assumed true.
-relaxed_checks(_, []).
-relaxed_checks(Ctx, [Kind-C|Ks]) :-
-    (   Kind == inequality
-    ->  C = (X \= Y),
-        X \== Y,
-        relaxed_checks(Ctx, Ks)
-    ;   condition_solutions(Ctx, Kind, C, Count, Sols),
-        (   Count == inf
-        ->  relaxed_checks(Ctx, Ks)
-        ;   member(C, Sols),
-            relaxed_checks(Ctx, Ks)
+relaxed_checks([], _).
+relaxed_checks([Kind-C|Ks], Ctx) :-
+    relaxed_check(Kind, Ctx, C),
+    relaxed_checks(Ks, Ctx).
+
+relaxed_check(inequality, _, X \= Y) :-
+    X \== Y.
+relaxed_check(static, Ctx, C) :-
+    static_solutions(Ctx, C, Sols),
+    member(C, Sols).
+relaxed_check(test, Ctx, C) :-
+    condition_solutions(Ctx, test, C, Count, Sols),
+    (   Count == inf
+    ->  true
+    ;   member(C, Sols)
+    ).
+
+free_action(R, fa(A0, Ks0, Effects0), S0, S) :-
+    arg(1, R, Ctx),
+    findall(i(A, 1, Effects), free_instance(Ctx, A0, Ks0, Effects0, A, Effects), Is),
+    foldl(offer_woken(R), Is, S0, S).
+
+free_instance(Ctx, A0, Ks0, Effects0, A, Effects) :-
+    copy_term(t(A0, Ks0, Effects0), t(A, Ks, Effects)),
+    relaxed_checks(Ks, Ctx).
+
+offer_woken(R, i(A, Cost, Effects), S0, S) :-
+    offer_instance(R, Cost, A, Effects, S0, S).
+
+%   A new instance A of cost Cost joins the instances (Is), counts as
+%   an achiever of its ground effects and offers them Cost.  An instance
+%   formed again (from another schema, or with other atoms for a
+%   precondition variable that is no argument of the action) costs the
+%   least of its derivations, h_add's cost: a cheaper one offers its
+%   effects the lower cost (they cannot be final yet, as every instance
+%   costs more than the atom whose turn formed it).  Only an action
+%   without fluent preconditions can be formed with variables, at cost
+%   1; such instances are told apart by identity (==).
+offer_instance(R, Cost, A, Effects, Q0-Is0, Q-Is) :-
+    (   ground(A)
+    ->  arg(5, R, Done),
+        (   trie_lookup(Done, A, Cost0)
+        ->  Is = Is0,
+            (   Cost < Cost0
+            ->  trie_update(Done, A, Cost),
+                instance_effects(Effects, R, A, Es),
+                foldl(offer_atom(R, Cost), Es, Q0, Q)
+            ;   Q = Q0
+            )
+        ;   trie_insert(Done, A, Cost),
+            new_instance(R, Cost, A, Effects, Q0-Is0, Q-Is)
         )
+    ;   \+ ( member(I, Is0),
+             I == A
+           )
+    ->  new_instance(R, Cost, A, Effects, Q0-Is0, Q-Is)
+    ;   Q = Q0,
+        Is = Is0
     ).
 
-offer_instance(Ctx, A-Cost, Q0-Done0, Q-Done) :-
-    (   get_assoc(A, Done0, _)
-    ->  Q = Q0,
-        Done = Done0
-    ;   ctx_domain(Ctx, Domain),
-        findall(E, ( Domain:achieves(A, E), ground(E) ), Es),
-        put_assoc(A, Done0, Es, Done),
-        foldl(queue_atom(Cost), Es, Q0, Q)
+new_instance(R, Cost, A, Effects, Q0-Is0, Q-[A|Is0]) :-
+    instance_effects(Effects, R, A, Es),
+    arg(6, R, Achievers),
+    foldl(offer_effect(R, Achievers, Cost), Es, Q0, Q).
+
+%   The ground effects of instance A.
+instance_effects(effects(Es0), _, _, Es) :-
+    include(ground, Es0, Es).
+instance_effects(call, R, A, Es) :-
+    arg(1, R, Ctx),
+    ctx_domain(Ctx, Domain),
+    findall(E, ground_effect(Domain, A, E), Es).
+
+ground_effect(Domain, A, E) :-
+    Domain:achieves(A, E),
+    ground(E).
+
+offer_effect(R, Achievers, Cost, E, Q0, Q) :-
+    (   trie_lookup(Achievers, E, N0)
+    ->  N is N0 + 1,
+        trie_update(Achievers, E, N)
+    ;   trie_insert(Achievers, E, 1)
+    ),
+    offer_atom(R, Cost, E, Q0, Q).
+
+%   Atom joins the queue unless it was offered as cheaply before (which
+%   includes every atom already final).
+offer_atom(R, Cost, Atom, Q0, Q) :-
+    arg(4, R, Best),
+    (   trie_lookup(Best, Atom, B),
+        B =< Cost
+    ->  Q = Q0
+    ;   trie_update(Best, Atom, Cost),
+        add_to_heap(Q0, Cost, Atom, Q)
     ).
 
-queue_atom(Cost, Atom, Q0, Q) :-
-    add_to_heap(Q0, Cost, Atom, Q).
+%   Actions: the instances by predicate, each list ordered and with its
+%   length, so a step is matched against the fewest candidates
+%   (instance_candidates/3).  The standard order sorts terms by arity
+%   and name first, so the instances of a predicate are consecutive.
+instance_index(Instances, Actions) :-
+    msort(Instances, Sorted),
+    pi_runs(Sorted, Pairs0),
+    keysort(Pairs0, Pairs),
+    list_to_assoc(Pairs, Actions).
+
+pi_runs([], []).
+pi_runs([A|As], [PI-(Len-[A|Run])|Runs]) :-
+    pi_of(A, PI),
+    same_pi_run(As, PI, Run, Rest),
+    length([A|Run], Len),
+    pi_runs(Rest, Runs).
+
+same_pi_run([], _, [], []).
+same_pi_run([A|As], PI, Run, Rest) :-
+    (   pi_of(A, PI)
+    ->  Run = [A|Run1],
+        same_pi_run(As, PI, Run1, Rest)
+    ;   Run = [],
+        Rest = [A|As]
+    ).
+
+%   The candidate instances for A: the shortest among the instances of
+%   its predicate and, for each ground argument, those with the same
+%   value there (none if some argument matches no instance).
+instance_candidates(Ctx, A, Candidates) :-
+    Ctx = ctx(_, _, _, h(_, _, Actions, _), _, _),
+    pi_of(A, PI),
+    get_assoc(PI, Actions, Len0-All),
+    PI = _/Arity,
+    shortest_candidates(1, Arity, Ctx, A, PI, All, Len0-All, Candidates).
+
+shortest_candidates(I, Arity, Ctx, A, PI, All, Len0-C0, Candidates) :-
+    (   I > Arity
+    ->  Candidates = C0
+    ;   I1 is I + 1,
+        arg(I, A, V),
+        (   ground(V)
+        ->  position_instances(Ctx, PI, I, V, All, Len1-C1),
+            (   Len1 < Len0
+            ->  Best = Len1-C1
+            ;   Best = Len0-C0
+            )
+        ;   Best = Len0-C0
+        ),
+        shortest_candidates(I1, Arity, Ctx, A, PI, All, Best, Candidates)
+    ).
+
+%   Len-Instances, the instances of PI (All) with V as argument I, in
+%   order.  Only the keys a search asks about are made, each once per
+%   call, memoised in the context's trie (under a key no domain goal
+%   has): a search asks about a few of them, where an index of all
+%   would hold every value of every argument.
+position_instances(Ctx, PI, I, V, All, Entry) :-
+    arg(5, Ctx, Memo),
+    Key = '$pop_position_instances'(PI, I, V),
+    (   trie_lookup(Memo, Key, Entry0)
+    ->  Entry = Entry0
+    ;   with_argument(All, I, V, As),
+        length(As, Len),
+        Entry = Len-As,
+        trie_insert(Memo, Key, Entry)
+    ).
+
+with_argument([], _, _, []).
+with_argument([A|As], I, V, With) :-
+    arg(I, A, V1),
+    (   V1 == V
+    ->  With = [A|With1]
+    ;   With = With1
+    ),
+    with_argument(As, I, V, With1).
 
 %!  fluent_cost(+Ctx, +P, -Cost) is det.
 %
 %   h_add cost of the open condition P; inf when no reachable atom
 %   unifies with it.
 
-fluent_cost(ctx(_, _, _, h(Costs, ByPI, _, _), _), P, Cost) :-
+fluent_cost(ctx(_, _, _, h(Costs, ByPI, _, _), _, _), P, Cost) :-
     (   ground(P)
-    ->  (   get_assoc(P, Costs, Cost0)
+    ->  (   trie_lookup(Costs, P, Cost0)
         ->  Cost = Cost0
         ;   Cost = inf
         )
@@ -875,8 +1265,8 @@ fluent_goal_cost(Ctx, goal(P, _), H0, H) :-
 goal_of_step(N, goal(_, M)) :-
     M == N.
 
-ground_instance(ctx(_, _, _, h(_, _, Actions, _), _), A) :-
-    instance_candidates(Actions, A, Instances),
+ground_instance(Ctx, A) :-
+    instance_candidates(Ctx, A, Instances),
     member(A, Instances).
 
 goals_cost(Ctx, Goals, H) :-
@@ -1039,9 +1429,9 @@ flaw_cost(Ctx, Plan, C, N, Cost) :-
     ;   condition_solutions(Ctx, Kind, C, Cost, _)
     ).
 
-new_step_count(ctx(_, _, _, h(_, ByPI, _, Achievers), _), P, Count) :-
+new_step_count(ctx(_, _, _, h(_, ByPI, _, Achievers), _, _), P, Count) :-
     (   ground(P)
-    ->  (   get_assoc(P, Achievers, Count0)
+    ->  (   trie_lookup(Achievers, P, Count0)
         ->  Count = Count0
         ;   Count = 0
         )
@@ -1049,7 +1439,7 @@ new_step_count(ctx(_, _, _, h(_, ByPI, _, Achievers), _), P, Count) :-
         get_assoc(PI, ByPI, Atoms)
     ->  aggregate_all(sum(K), ( member(A-_, Atoms),
                                 \+ A \= P,
-                                get_assoc(A, Achievers, K)
+                                trie_lookup(Achievers, A, K)
                               ),
                       Count)
     ;   Count = 0
@@ -1204,13 +1594,13 @@ propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), Plan) :-
 %   They depend only on the variant of A and its constraints, so they
 %   are memoised in the context's trie (`many` past Limit).
 step_instances(Ctx, A, DC, Limit, Instances) :-
-    Ctx = ctx(_, _, _, h(_, _, Actions, _), Memo),
+    arg(5, Ctx, Memo),
     term_variables(A, Vs),
     include(constrains(Vs), DC, Relevant),
     Key = '$pop_step_instances'(A, Relevant),
     (   trie_lookup(Memo, Key, Found0)
     ->  Found = Found0
-    ;   instance_candidates(Actions, A, Candidates),
+    ;   instance_candidates(Ctx, A, Candidates),
         (   matching_instances(Candidates, A, Relevant, Limit, Found1)
         ->  Found = Found1
         ;   Found = many
