@@ -977,20 +977,23 @@ woken_instance(R, Ts, Atom, C, i(A, Cost, Effects)) :-
     arg(2, T, TriggerAtom),
     \+ TriggerAtom \= Atom,     % most triggers do not match: copy none of those
     copy_term(T, trig(A, Atom, Others, Ks, Effects)),
-    foldl(final_precondition(R), Others, C, Sum),
+    arg(3, R, Costs),
+    arg(7, R, Lookup),
+    final_preconditions(Others, Costs, Lookup, C, Sum),
     arg(1, R, Ctx),
     relaxed_checks(Ks, Ctx),
     ground(A),
     Cost is Sum + 1.
 
-final_precondition(R, F, S0, S) :-
-    arg(3, R, Costs),
-    (   ground(F),
-        arg(7, R, trie)
+final_preconditions([], _, _, S, S).
+final_preconditions([F|Fs], Costs, Lookup, S0, S) :-
+    (   Lookup == trie,
+        ground(F)
     ->  trie_lookup(Costs, F, C)
     ;   trie_gen(Costs, F, C)
     ),
-    S is S0 + C.
+    S1 is S0 + C,
+    final_preconditions(Fs, Costs, Lookup, S1, S).
 
 %   In the relaxation a check that cannot be decided yet is assumed true.
 relaxed_checks([], _).
@@ -1039,7 +1042,7 @@ offer_instance(R, Cost, A, Effects, Q0-Is0, Q-Is) :-
             (   Cost < Cost0
             ->  trie_update(Done, A, Cost),
                 instance_effects(Effects, R, A, Es),
-                foldl(offer_atom(R, Cost), Es, Q0, Q)
+                offer_atoms(Es, R, Cost, Q0, Q)
             ;   Q = Q0
             )
         ;   trie_insert(Done, A, Cost),
@@ -1056,11 +1059,12 @@ offer_instance(R, Cost, A, Effects, Q0-Is0, Q-Is) :-
 new_instance(R, Cost, A, Effects, Q0-Is0, Q-[A|Is0]) :-
     instance_effects(Effects, R, A, Es),
     arg(6, R, Achievers),
-    foldl(offer_effect(R, Achievers, Cost), Es, Q0, Q).
+    count_achievers(Es, Achievers),
+    offer_atoms(Es, R, Cost, Q0, Q).
 
 %   The ground effects of instance A.
 instance_effects(effects(Es0), _, _, Es) :-
-    include(ground, Es0, Es).
+    ground_terms(Es0, Es).
 instance_effects(call, R, A, Es) :-
     arg(1, R, Ctx),
     ctx_domain(Ctx, Domain),
@@ -1070,13 +1074,27 @@ ground_effect(Domain, A, E) :-
     Domain:achieves(A, E),
     ground(E).
 
-offer_effect(R, Achievers, Cost, E, Q0, Q) :-
+ground_terms([], []).
+ground_terms([T|Ts], Gs) :-
+    (   ground(T)
+    ->  Gs = [T|Gs1]
+    ;   Gs = Gs1
+    ),
+    ground_terms(Ts, Gs1).
+
+count_achievers([], _).
+count_achievers([E|Es], Achievers) :-
     (   trie_lookup(Achievers, E, N0)
     ->  N is N0 + 1,
         trie_update(Achievers, E, N)
     ;   trie_insert(Achievers, E, 1)
     ),
-    offer_atom(R, Cost, E, Q0, Q).
+    count_achievers(Es, Achievers).
+
+offer_atoms([], _, _, Q, Q).
+offer_atoms([E|Es], R, Cost, Q0, Q) :-
+    offer_atom(R, Cost, E, Q0, Q1),
+    offer_atoms(Es, R, Cost, Q1, Q).
 
 %   Atom joins the queue unless it was offered as cheaply before (which
 %   includes every atom already final).

@@ -398,3 +398,167 @@ test(error_bad_slice, error(type_error(positive_integer, 0))) :-
          [portfolio([[], [flaw_order(zlifo)]]), slice(0)]).
 
 :- end_tests(pop_strategies).
+
+%   Domains that change while the process runs: pop.pl keeps what it
+%   reads from a domain between calls (per thread) and must see every
+%   change.
+
+%   set_domain(+Module, +Clauses): Module's domain is exactly Clauses,
+%   as a PDDL task or a test would (re)load it at run time.
+set_domain(M, Clauses) :-
+    forall(member(PI, [preconditions/2, achieves/2, deletes/2, (<<)/2, static/1]),
+           (   dynamic(M:PI),
+               PI = N/A,
+               functor(H, N, A),
+               retractall(M:H)
+           )),
+    forall(member(C, Clauses), assertz(M:C)).
+
+plan_steps_of(D, State, Goals, Steps) :-
+    plan(D, State, Goals, Plan),
+    plan_steps(Plan, Steps).
+
+% a preconditions/2 rule: what it reads is no domain predicate
+:- dynamic pop_rule:need/2.
+pop_rule:preconditions(A, Ps) :- pop_rule:need(A, Ps).
+pop_rule:achieves(go, arrived).
+pop_rule:deletes(go, blocked).
+
+% a precondition on a fluent that only the state names
+pop_extra:preconditions(use_key, [key]).
+pop_extra:achieves(use_key, open).
+
+% a test condition of a dynamic predicate
+:- dynamic pop_tested:allowed/0.
+pop_tested:allowed.
+pop_tested:preconditions(go, [allowed]).
+pop_tested:achieves(go, there).
+
+%   A domain file: version V of the module pop_file_domain, whose static
+%   rule (a body more than `true`) chooses what do/1 may take.
+write_domain_file(File, V) :-
+    setup_call_cleanup(
+        open(File, write, S),
+        format(S, ":- module(pop_file_domain, []).~n\c
+                   :- use_module(cpop(pop), [op(_, _, _)]).~n\c
+                   preconditions(do(X), [choice(X)]).~n\c
+                   achieves(do(_), done).~n\c
+                   choice(X) << (member(X, [~w]), true).~n", [V]),
+        close(S)).
+
+:- begin_tests(pop_domain_cache).
+
+test(reloaded_domain_gives_new_plans) :-
+    set_domain(pop_reload, [preconditions(go_a, []), achieves(go_a, at_goal)]),
+    plan_steps_of(pop_reload, [], [at_goal], Steps1),
+    assertion(Steps1 == [go_a]),
+    set_domain(pop_reload, [preconditions(go_b, [ready]), achieves(go_b, at_goal),
+                            deletes(go_b, ready)]),
+    plan_steps_of(pop_reload, [ready], [at_goal], Steps2),
+    assertion(Steps2 == [go_b]),
+    % a static relation under the same names, then another one
+    set_domain(pop_reload, [preconditions(go(X), [road(X)]), achieves(go(_), at_goal),
+                            (road(r1) << true)]),
+    plan_steps_of(pop_reload, [], [at_goal], Steps3),
+    assertion(Steps3 == [go(r1)]),
+    set_domain(pop_reload, [preconditions(go(X), [road(X)]), achieves(go(_), at_goal),
+                            (road(r2) << true)]),
+    plan_steps_of(pop_reload, [], [at_goal], Steps4),
+    assertion(Steps4 == [go(r2)]).
+
+test(reconsulted_domain_file_gives_new_plans,
+     [ setup(tmp_file_stream(text, File, S0)),
+       cleanup(delete_file(File))
+     ]) :-
+    close(S0),
+    write_domain_file(File, a),
+    load_files(File, [if(true), silent(true)]),
+    plan_steps_of(pop_file_domain, [], [done], Steps1),
+    assertion(Steps1 == [do(a)]),
+    write_domain_file(File, b),
+    load_files(File, [if(true), silent(true)]),
+    plan_steps_of(pop_file_domain, [], [done], Steps2),
+    assertion(Steps2 == [do(b)]).
+
+test(preconditions_rule_is_read_on_every_call,
+     [ cleanup(retractall(pop_rule:need(_, _)))
+     ]) :-
+    % go needs a fluent nothing achieves: the heuristic prunes the root
+    retractall(pop_rule:need(_, _)),
+    assertz(pop_rule:need(go, [blocked])),
+    assertion(\+ plan(pop_rule, [], [arrived], _)),
+    % now it needs nothing, and the heuristic must know it
+    retractall(pop_rule:need(_, _)),
+    assertz(pop_rule:need(go, [])),
+    plan_steps_of(pop_rule, [], [arrived], Steps),
+    assertion(Steps == [go]).
+
+test(state_only_fluents_are_classified_per_call) :-
+    plan_steps_of(pop_extra, [key], [open], Steps1),
+    assertion(Steps1 == [use_key]),
+    catch(plan(pop_extra, [], [open], _), E, true),
+    assertion(E = error(domain_error(fluent, key), _)),
+    plan_steps_of(pop_extra, [key], [open], Steps2),
+    assertion(Steps2 == [use_key]).
+
+test(abolished_test_predicate_is_no_condition,
+     [ cleanup(( dynamic(pop_tested:allowed/0),
+                 retractall(pop_tested:allowed),
+                 assertz(pop_tested:allowed) ))
+     ]) :-
+    plan_steps_of(pop_tested, [], [there], Steps),
+    assertion(Steps == [go]),
+    abolish(pop_tested:allowed/0),
+    catch(plan(pop_tested, [], [there], _), E, true),
+    assertion(E = error(domain_error(fluent, allowed), _)).
+
+test(many_domains_in_one_thread) :-
+    numlist(1, 20, Ns),
+    forall(member(N, Ns),
+           (   atom_concat(pop_many_, N, M),
+               set_domain(M, [preconditions(step(N), []), achieves(step(N), reached)])
+           )),
+    forall(member(N, Ns),
+           (   atom_concat(pop_many_, N, M),
+               plan_steps_of(M, [], [reached], Steps),
+               assertion(Steps == [step(N)])
+           )),
+    % the first ones again, after the others took their places
+    plan_steps_of(pop_many_1, [], [reached], Steps1),
+    assertion(Steps1 == [step(1)]).
+
+test(planner_threads_agree_with_the_main_thread) :-
+    Problems = [ blocks-p(S0, [on(a, b), on(b, c)]),
+                 pop_trucks-p([at(t1, l1), at(t2, m1)], [at(t1, l3), at(t2, m2)]),
+                 grid-p([at(c(2, 2))], [at(c(6, 5))])
+               ],
+    sussman_state(S0),
+    maplist([D-p(S, G), R]>>( initial_plan(G, P0),
+                              pop_search(D, S, P0, R0, [depth(12)]),
+                              R0 = plan(Plan, stats(E, Gen, _)),
+                              R = r(Plan, E, Gen)
+                            ),
+            Problems, Expected),
+    findall(Id, ( between(1, 3, _),
+                  thread_create(thread_results(Problems, Expected), Id, [])
+                ),
+            Ids),
+    maplist([Id]>>( thread_join(Id, Status),
+                    assertion(Status == true)
+                  ),
+            Ids).
+
+:- end_tests(pop_domain_cache).
+
+%   Each problem twice in a thread of its own, concurrently with the
+%   others: the same plans and node counts as in the main thread.
+thread_results(Problems, Expected) :-
+    forall(between(1, 2, _),
+           maplist([D-p(S, G), r(Plan, E, Gen)]>>( initial_plan(G, P0),
+                                                   pop_search(D, S, P0, R, [depth(12)]),
+                                                   R = plan(Plan1, stats(E1, Gen1, _)),
+                                                   Plan1 =@= Plan,
+                                                   E1 == E,
+                                                   Gen1 == Gen
+                                                 ),
+                   Problems, Expected)).
