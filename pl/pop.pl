@@ -404,7 +404,8 @@ condition_kind(Domain, Condition, Kind) :-
 %   part of building a context for the small problems the soccer
 %   planners solve every frame, so it is kept between calls, per thread
 %   (planner threads then share nothing and need no lock), in
-%   domain_cache/4, static_rule/3 and schema_cache/5.  An entry is valid while its
+%   domain_cache/4, static_rule/3, static_head/2, schema_cache/5,
+%   schema_trigger/6 and schema_free/4.  An entry is valid while its
 %   stamp is: the generation of the last change to each predicate the
 %   entry was read from (domain_stamp/2).  Domains are (re)loaded and
 %   changed at run time (PDDL tasks, tests), and a stamp sees every
@@ -415,8 +416,11 @@ condition_kind(Domain, Condition, Kind) :-
 
 :- thread_local
     domain_cache/4,                     % Domain, Stamp, Kinds, Rules
-    static_rule/3,                      % RulesId, Head, BodyGoals
-    schema_cache/5.                     % Domain, Stamp, ExtraFluents, Tests, Schemas
+    static_rule/3,                      % RulesId, Ctx, Head (a rule)
+    static_head/2,                      % RulesId, Head
+    schema_cache/5,                     % Domain, Stamp, ExtraFluents, Tests, SchemasId
+    schema_trigger/6,                   % SchemasId, Atom, Action, OtherFluents, Checks, Effects
+    schema_free/4.                      % SchemasId, Action, Checks, Effects
 
 %   The most domains a thread keeps: each PDDL task is a domain module
 %   of its own, and a bench loads hundreds.
@@ -432,8 +436,13 @@ make_context(Domain, State, Plan0, Ctx) :-
     trie_new(Memo),
     index_atoms(State, Start),
     check_agenda(Ctx, Plan0),
-    domain_schemas(Ctx, Stamp, Extra, Schemas),
-    relaxed_costs(Ctx, Schemas, State, H).
+    domain_schemas(Ctx, Stamp, Extra, Schemas, Kept),
+    (   Kept == true
+    ->  relaxed_costs(Ctx, Schemas, State, H)
+    ;   setup_call_cleanup(true,
+                           once(relaxed_costs(Ctx, Schemas, State, H)),
+                           forget_schemas(Schemas))
+    ).
 
 ctx_domain(ctx(D, _, _, _, _, _), D).
 
@@ -504,10 +513,16 @@ remember_domain(Domain, Stamp, Kinds, Rules) :-
 forget_domain(Domain) :-
     forall(retract(domain_cache(Domain, _, _, Rules)),
            (   Rules = rules(Id, _)
-           ->  retractall(static_rule(Id, _, _))
+           ->  retractall(static_rule(Id, _, _)),
+               retractall(static_head(Id, _))
            ;   true
            )),
-    retractall(schema_cache(Domain, _, _, _, _)).
+    forall(retract(schema_cache(Domain, _, _, _, Schemas)),
+           forget_schemas(Schemas)).
+
+forget_schemas(Id) :-
+    retractall(schema_trigger(Id, _, _, _, _, _)),
+    retractall(schema_free(Id, _, _, _)).
 
 cacheable_domain(Domain) :-
     facts_only(Domain, (_ << _)),
@@ -662,9 +677,8 @@ prove_static(Ctx, Goal) :-
     (   Rules = rules(Id, PIs),
         pi_of(Goal, PI),
         get_assoc(PI, PIs, _)
-    ->  (   \+ \+ static_rule(Id, Goal, _)
-        ->  static_rule(Id, Goal, Goals),
-            prove_goals(Goals, Ctx)
+    ->  (   \+ \+ static_head(Id, Goal)
+        ->  static_rule(Id, Ctx, Goal)
         ;   Domain:Goal
         )
     ;   current_predicate(Domain:(<<)/2),
@@ -676,14 +690,18 @@ prove_static(Ctx, Goal) :-
 
 %   A proof of a static relation runs through the conjuncts of its
 %   rules, each of them classified (prove_body/2) again and again: the
-%   soccer domain's rules enumerate the waypoints, and the look-ups cost
-%   more than the proof.  Rules is rules(Id, PIs): the `<<` clauses of
-%   the predicates PIs are static_rule(Id, Head, Goals) facts, in clause
-%   order, Goals their conjuncts classified once, as prove_body/2 would:
-%   neq(X, Y), static(Goal) or call(Domain:Goal).  Only predicates with
-%   a rule whose body is more than `true` are compiled (a PDDL domain's
-%   thousands of facts are proved as well by calling them), and none
-%   with a conjunct unbound in the clause (known only once it runs).
+%   soccer domain's rules enumerate the waypoints, and the look-ups and
+%   meta-calls cost more than the proof.  Rules is rules(Id, PIs): the
+%   `<<` clauses of the predicates PIs are compiled, in clause order,
+%   into clauses `static_rule(Id, Ctx, Head) :- Body`, each conjunct of
+%   Body classified once, as prove_body/2 would: `X \= Y` itself, a
+%   static relation as static_goal/2 (memoised in Ctx), any other goal
+%   called in Domain (through call/1 when it is a control construct, so
+%   that a cut in it stays local, as in prove_body/2's meta-call), and
+%   static_head(Id, Head) facts.  Only predicates with a rule whose body
+%   is more than `true` are compiled (a PDDL domain's thousands of facts
+%   are proved as well by calling them), and none with a conjunct
+%   unbound in the clause (known only once it runs).
 static_rules(Domain, Kinds, Rules) :-
     (   current_predicate(Domain:(<<)/2)
     ->  findall(PI, ( clause(Domain:(H << B), true),
@@ -703,8 +721,10 @@ static_rules(Domain, Kinds, Rules) :-
                  functor(H, N, A),
                  clause(Domain:(H << B), true)
                ),
-               (   body_goals(B, Domain, Kinds, Goals),
-                   assertz(static_rule(Id, H, Goals))
+               (   body_goals(B, Domain, Kinds, Ctx, Goals),
+                   list_conjunction(Goals, Body),
+                   assertz((static_rule(Id, Ctx, H) :- Body)),
+                   assertz(static_head(Id, H))
                )),
         pairs_keys_values(Pairs, PIs, PIs),
         list_to_assoc(Pairs, PIAssoc),
@@ -725,34 +745,41 @@ bound_conjuncts(B) :-
     ;   true
     ).
 
-body_goals(true, _, _, []) :-
+body_goals(true, _, _, _, []) :-
     !.
-body_goals((A, B), Domain, Kinds, Goals) :-
+body_goals((A, B), Domain, Kinds, Ctx, Goals) :-
     !,
-    body_goals(A, Domain, Kinds, As),
-    body_goals(B, Domain, Kinds, Bs),
+    body_goals(A, Domain, Kinds, Ctx, As),
+    body_goals(B, Domain, Kinds, Ctx, Bs),
     append(As, Bs, Goals).
-body_goals(Goal, Domain, Kinds, [G]) :-
-    (   Goal = (X \= Y)
-    ->  G = neq(X, Y)
+body_goals(Goal, Domain, Kinds, Ctx, [G]) :-
+    (   Goal = (_ \= _)
+    ->  G = Goal
     ;   pi_of(Goal, PI),
         get_assoc(PI, Kinds, static)
-    ->  G = static(Goal)
-    ;   G = call(Domain:Goal)
+    ->  G = static_goal(Ctx, Goal)
+    ;   control_goal(Goal)
+    ->  G = call(Domain:Goal)
+    ;   G = Domain:Goal
     ).
 
-prove_goals([], _).
-prove_goals([G|Gs], Ctx) :-
-    prove_goal(G, Ctx),
-    prove_goals(Gs, Ctx).
+control_goal(!).
+control_goal((_ ; _)).
+control_goal((_ -> _)).
+control_goal((_ *-> _)).
+control_goal(\+ _).
+control_goal(_ : _).
 
-prove_goal(neq(X, Y), _) :-
-    X \= Y.
-prove_goal(static(Goal), Ctx) :-
+list_conjunction([], true).
+list_conjunction([G], G) :-
+    !.
+list_conjunction([G|Gs], (G, Body)) :-
+    list_conjunction(Gs, Body).
+
+%   A static relation in a compiled rule's body.
+static_goal(Ctx, Goal) :-
     static_solutions(Ctx, Goal, Sols),
     member(Goal, Sols).
-prove_goal(call(Goal), _) :-
-    call(Goal).
 
 prove_body(_, true) :-
     !.
@@ -804,7 +831,6 @@ body_conditions(C, [C]).
 %   holds each atom only when its offered cost improves.
 
 relaxed_costs(Ctx, Schemas, State, h(Costs, ByPI, Actions, Achievers)) :-
-    Schemas = schemas(Free, Triggers),
     trie_new(Costs),
     trie_new(Best),
     trie_new(Done),
@@ -815,36 +841,43 @@ relaxed_costs(Ctx, Schemas, State, h(Costs, ByPI, Actions, Achievers)) :-
     ->  Lookup = trie
     ;   Lookup = scan
     ),
-    R = relax(Ctx, Triggers, Costs, Best, Done, Achievers, Lookup),
+    R = relax(Ctx, Schemas, Costs, Best, Done, Achievers, Lookup),
     empty_heap(Q0),
     foldl(offer_atom(R, 0), State, Q0, Q1),
-    foldl(free_action(R), Free, Q1-[], Q2-Instances0),
+    findall(I, free_instance(Ctx, Schemas, I), Free),
+    foldl(offer_woken(R), Free, Q1-[], Q2-Instances0),
     dijkstra(R, Q2, [], Instances0, Final, Instances),
     final_by_pi(Final, ByPI),
     instance_index(Instances, Actions).
 
-%   schemas(Free, Triggers) for the call's kinds: Free the
-%   fa(Action, Checks, Effects) of the schemas with no fluent
-%   precondition, Triggers an assoc from predicate to the
-%   trig(Action, Atom, OtherFluents, Checks, Effects) of every fluent
-%   precondition Atom of every schema, so a newly final atom wakes only
-%   the schemas it can take part in.  Effects (schema_effects/3) are
-%   what an instance adds.  Tests are the test conditions the schemas
-%   were classified with: an entry is only used while they are still
-%   defined.
-domain_schemas(Ctx, Stamp, Extra, Schemas) :-
+%   The action schemas for the call's kinds, as clauses under the
+%   number Schemas: schema_free(Schemas, Action, Checks, Effects) for
+%   each schema with no fluent precondition, and
+%   schema_trigger(Schemas, Atom, Action, OtherFluents, Checks, Effects)
+%   for each fluent precondition Atom of each schema, so that a newly
+%   final atom wakes only the schemas it can take part in, by head
+%   unification (a clause call, where a list of terms would need a copy
+%   of each).  Effects (schema_effects/3) are what an instance adds.
+%   Kept is true when the clauses stay for later calls, false when the
+%   caller must forget them (a domain that is not cached).  Tests are
+%   the test conditions the schemas were classified with: an entry is
+%   only used while they are still defined.
+domain_schemas(Ctx, Stamp, Extra, Schemas, Kept) :-
     ctx_domain(Ctx, Domain),
     (   schema_cache(Domain, Stamp, Extra, Tests, Schemas0),
         forall(member(T, Tests), predicate_property(Domain:T, defined))
-    ->  Schemas = Schemas0
+    ->  Schemas = Schemas0,
+        Kept = true
     ;   findall(Schema, action_schema(Ctx, Schema), List),
         schema_tests(List, Tests),
-        schema_triggers(Domain, List, Free, Triggers),
-        Schemas = schemas(Free, Triggers),
+        flag(pop_schemas, Schemas, Schemas + 1),
+        assert_schemas(Domain, List, Schemas),
         (   domain_cache(Domain, Stamp, _, _)
-        ->  retractall(schema_cache(Domain, _, Extra, _, _)),
-            assertz(schema_cache(Domain, Stamp, Extra, Tests, Schemas))
-        ;   true
+        ->  forall(retract(schema_cache(Domain, _, Extra, _, Old)),
+                   forget_schemas(Old)),
+            assertz(schema_cache(Domain, Stamp, Extra, Tests, Schemas)),
+            Kept = true
+        ;   Kept = false
         )
     ).
 
@@ -880,31 +913,19 @@ schema_tests(Schemas, Tests) :-
             Tests0),
     sort(Tests0, Tests).
 
-schema_triggers(Domain, Schemas, Free, Triggers) :-
+assert_schemas(Domain, Schemas, Id) :-
     (   facts_only(Domain, achieves(_, _))
     ->  findall(A-E, clause(Domain:achieves(A, E), true), Achieves)
     ;   Achieves = rules
     ),
-    findall(fa(A, Ks, Effects),
-            ( member(schema(A, [], Ks), Schemas),
-              schema_effects(Achieves, A, Effects)
-            ),
-            Free),
-    findall(PI-Trig, ( member(S, Schemas),
-                       schema_trigger(Achieves, S, PI, Trig)
-                     ),
-            Pairs),
-    keysort(Pairs, Sorted),
-    group_pairs_by_key(Sorted, Groups),
-    list_to_assoc(Groups, Triggers).
-
-%   Each trigger is a copy of its schema of its own: the Dijkstra copies
-%   a trigger, not the schema, when an atom wakes it.
-schema_trigger(Achieves, schema(A0, Fs0, Ks0), PI, trig(A, F, Others, Ks, Effects)) :-
-    copy_term(schema(A0, Fs0, Ks0), schema(A, Fs, Ks)),
-    schema_effects(Achieves, A, Effects),
-    nth1(_, Fs, F, Others),
-    pi_of(F, PI).
+    forall(member(schema(A, Fs, Ks), Schemas),
+           (   schema_effects(Achieves, A, Effects),
+               (   Fs == []
+               ->  assertz(schema_free(Id, A, Ks, Effects))
+               ;   forall(nth1(_, Fs, F, Others),
+                          assertz(schema_trigger(Id, F, A, Others, Ks, Effects)))
+               )
+           )).
 
 %   Effects is effects(Es), Es the effects of Action in the order of
 %   the achieves/2 facts (Achieves, as A-E pairs), sharing Action's
@@ -931,7 +952,7 @@ schema_effect_list([A1-E1|Achieves], A, Es) :-
     ),
     schema_effect_list(Achieves, A, Es1).
 
-%   R = relax(Ctx, Triggers, Costs, Best, Done, Achievers, Lookup):
+%   R = relax(Ctx, Schemas, Costs, Best, Done, Achievers, Lookup):
 %   Best the least cost each atom was offered, Done the ground instances
 %   formed with their least cost so far.  Final collects the atoms as
 %   they become final, Atom-Cost, the last first.
@@ -941,14 +962,8 @@ dijkstra(R, Q0, Final0, Is0, Final, Is) :-
         (   trie_lookup(Costs, Atom, _)
         ->  dijkstra(R, Q1, Final0, Is0, Final, Is)
         ;   trie_insert(Costs, Atom, C),
-            pi_of(Atom, PI),
-            arg(2, R, Triggers),
-            (   get_assoc(PI, Triggers, Ts)
-            ->  findall(I, woken_instance(R, Ts, Atom, C, I), Woken),
-                foldl(offer_woken(R), Woken, Q1-Is0, Q2-Is1)
-            ;   Q2 = Q1,
-                Is1 = Is0
-            ),
+            findall(I, woken_instance(R, Atom, C, I), Woken),
+            foldl(offer_woken(R), Woken, Q1-Is0, Q2-Is1),
             dijkstra(R, Q2, [Atom-C|Final0], Is1, Final, Is)
         )
     ;   Final = Final0,
@@ -972,11 +987,9 @@ keyed_by_pi([Atom-C|Final], [PI-(Atom-C)|Keyed]) :-
 %   and the other preconditions are final atoms too: looked up in Costs
 %   when ground, else enumerated from it (trie_gen/3 follows the bound
 %   part of the pattern, not every atom of the predicate).
-woken_instance(R, Ts, Atom, C, i(A, Cost, Effects)) :-
-    member(T, Ts),
-    arg(2, T, TriggerAtom),
-    \+ TriggerAtom \= Atom,     % most triggers do not match: copy none of those
-    copy_term(T, trig(A, Atom, Others, Ks, Effects)),
+woken_instance(R, Atom, C, i(A, Cost, Effects)) :-
+    arg(2, R, Schemas),
+    schema_trigger(Schemas, Atom, A, Others, Ks, Effects),
     arg(3, R, Costs),
     arg(7, R, Lookup),
     final_preconditions(Others, Costs, Lookup, C, Sum),
@@ -1013,13 +1026,9 @@ relaxed_check(test, Ctx, C) :-
     ;   member(C, Sols)
     ).
 
-free_action(R, fa(A0, Ks0, Effects0), S0, S) :-
-    arg(1, R, Ctx),
-    findall(i(A, 1, Effects), free_instance(Ctx, A0, Ks0, Effects0, A, Effects), Is),
-    foldl(offer_woken(R), Is, S0, S).
-
-free_instance(Ctx, A0, Ks0, Effects0, A, Effects) :-
-    copy_term(t(A0, Ks0, Effects0), t(A, Ks, Effects)),
+%   An instance of a schema without fluent preconditions: it costs 1.
+free_instance(Ctx, Schemas, i(A, 1, Effects)) :-
+    schema_free(Schemas, A, Ks, Effects),
     relaxed_checks(Ks, Ctx).
 
 offer_woken(R, i(A, Cost, Effects), S0, S) :-
