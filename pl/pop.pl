@@ -845,7 +845,7 @@ relaxed_costs(Ctx, Schemas, State, h(Costs, ByPI, Actions, Achievers)) :-
     empty_heap(Q0),
     foldl(offer_atom(R, 0), State, Q0, Q1),
     findall(I, free_instance(Ctx, Schemas, I), Free),
-    foldl(offer_woken(R), Free, Q1-[], Q2-Instances0),
+    offer_instances(Free, R, Q1, Q2, [], Instances0),
     dijkstra(R, Q2, [], Instances0, Final, Instances),
     final_by_pi(Final, ByPI),
     instance_index(Instances, Actions).
@@ -963,7 +963,7 @@ dijkstra(R, Q0, Final0, Is0, Final, Is) :-
         ->  dijkstra(R, Q1, Final0, Is0, Final, Is)
         ;   trie_insert(Costs, Atom, C),
             findall(I, woken_instance(R, Atom, C, I), Woken),
-            foldl(offer_woken(R), Woken, Q1-Is0, Q2-Is1),
+            offer_instances(Woken, R, Q1, Q2, Is0, Is1),
             dijkstra(R, Q2, [Atom-C|Final0], Is1, Final, Is)
         )
     ;   Final = Final0,
@@ -1031,8 +1031,10 @@ free_instance(Ctx, Schemas, i(A, 1, Effects)) :-
     schema_free(Schemas, A, Ks, Effects),
     relaxed_checks(Ks, Ctx).
 
-offer_woken(R, i(A, Cost, Effects), S0, S) :-
-    offer_instance(R, Cost, A, Effects, S0, S).
+offer_instances([], _, Q, Q, Is, Is).
+offer_instances([i(A, Cost, Effects)|Woken], R, Q0, Q, Is0, Is) :-
+    offer_instance(R, Cost, A, Effects, Q0, Q1, Is0, Is1),
+    offer_instances(Woken, R, Q1, Q, Is1, Is).
 
 %   A new instance A of cost Cost joins the instances (Is), counts as
 %   an achiever of its ground effects and offers them Cost.  An instance
@@ -1043,7 +1045,7 @@ offer_woken(R, i(A, Cost, Effects), S0, S) :-
 %   costs more than the atom whose turn formed it).  Only an action
 %   without fluent preconditions can be formed with variables, at cost
 %   1; such instances are told apart by identity (==).
-offer_instance(R, Cost, A, Effects, Q0-Is0, Q-Is) :-
+offer_instance(R, Cost, A, Effects, Q0, Q, Is0, Is) :-
     (   ground(A)
     ->  arg(5, R, Done),
         (   trie_lookup(Done, A, Cost0)
@@ -1051,25 +1053,26 @@ offer_instance(R, Cost, A, Effects, Q0-Is0, Q-Is) :-
             (   Cost < Cost0
             ->  trie_update(Done, A, Cost),
                 instance_effects(Effects, R, A, Es),
-                offer_atoms(Es, R, Cost, Q0, Q)
+                offer_effects(Es, R, Cost, none, Q0, Q)
             ;   Q = Q0
             )
         ;   trie_insert(Done, A, Cost),
-            new_instance(R, Cost, A, Effects, Q0-Is0, Q-Is)
+            new_instance(R, Cost, A, Effects, Q0, Q),
+            Is = [A|Is0]
         )
     ;   \+ ( member(I, Is0),
              I == A
            )
-    ->  new_instance(R, Cost, A, Effects, Q0-Is0, Q-Is)
+    ->  new_instance(R, Cost, A, Effects, Q0, Q),
+        Is = [A|Is0]
     ;   Q = Q0,
         Is = Is0
     ).
 
-new_instance(R, Cost, A, Effects, Q0-Is0, Q-[A|Is0]) :-
+new_instance(R, Cost, A, Effects, Q0, Q) :-
     instance_effects(Effects, R, A, Es),
     arg(6, R, Achievers),
-    count_achievers(Es, Achievers),
-    offer_atoms(Es, R, Cost, Q0, Q).
+    offer_effects(Es, R, Cost, Achievers, Q0, Q).
 
 %   The ground effects of instance A.
 instance_effects(effects(Es0), _, _, Es) :-
@@ -1091,19 +1094,19 @@ ground_terms([T|Ts], Gs) :-
     ),
     ground_terms(Ts, Gs1).
 
-count_achievers([], _).
-count_achievers([E|Es], Achievers) :-
-    (   trie_lookup(Achievers, E, N0)
+%   Offer Cost to each effect and, unless Achievers is `none` (an
+%   instance seen before), count the instance as an achiever of each.
+offer_effects([], _, _, _, Q, Q).
+offer_effects([E|Es], R, Cost, Achievers, Q0, Q) :-
+    (   Achievers == none
+    ->  true
+    ;   trie_lookup(Achievers, E, N0)
     ->  N is N0 + 1,
         trie_update(Achievers, E, N)
     ;   trie_insert(Achievers, E, 1)
     ),
-    count_achievers(Es, Achievers).
-
-offer_atoms([], _, _, Q, Q).
-offer_atoms([E|Es], R, Cost, Q0, Q) :-
     offer_atom(R, Cost, E, Q0, Q1),
-    offer_atoms(Es, R, Cost, Q1, Q).
+    offer_effects(Es, R, Cost, Achievers, Q1, Q).
 
 %   Atom joins the queue unless it was offered as cheaply before (which
 %   includes every atom already final).
