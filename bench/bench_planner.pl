@@ -1,6 +1,10 @@
 /*  Planner benchmark: time and plan length of pop:plan/5 on the Sussman
     anomaly, random blocks-world instances of 4 to 10 blocks (fixed
-    seeds) and trips on the 28 x 23 navigation grid.
+    seeds) and trips on the 28 x 23 navigation grid, and the CPU time of
+    the call's context alone (the domain check, the relaxed reachability
+    pass of the heuristic: a pop_search/5 with max_nodes(0) stops before
+    its first expansion), the mean of five calls after a first one that
+    fills the per-thread domain cache.
 
     Run by `make bench` (scripts/bench.sh) as `swipl -q bench/bench_planner.pl`.
     bench/README.md records the figures.
@@ -31,7 +35,8 @@ timeout_seconds(30).
 
 main :-
     timeout_seconds(Timeout),
-    format("~w~t~28|~w~t~42|~w~t~56|~w~n", [instance, seconds, steps, nodes]),
+    format("~w~t~28|~w~t~42|~w~t~56|~w~t~66|~w~n",
+           [instance, seconds, steps, nodes, 'context ms']),
     run(blocks, sussman,
         [on(c, a), on(a, table), on(b, table), clear(c), clear(b)],
         [on(a, b), on(b, c)], [depth(10), time_limit(Timeout)]),
@@ -59,17 +64,29 @@ run(Domain, Name, State, Goals, Options) :-
     catch(pop_search(Domain, State, Plan0, Result, Options),
           error(resource_error(Limit), _),
           Result = resource_error(Limit)),
+    context_ms(Domain, State, Plan0, Options, Ms),
     (   Result = plan(Plan, stats(Nodes, _, Seconds))
     ->  plan_steps(Plan, Steps),
         length(Steps, Length),
-        format("~w~t~28|~3f~t~42|~d~t~56|~d~n", [Name, Seconds, Length, Nodes])
+        format("~w~t~28|~3f~t~42|~d~t~56|~d~t~66|~2f~n", [Name, Seconds, Length, Nodes, Ms])
     ;   Result = no_plan(Why, stats(Nodes, _, Seconds))
-    ->  format("~w~t~28|~3f~t~42|~w~t~56|~d~n", [Name, Seconds, Why, Nodes])
+    ->  format("~w~t~28|~3f~t~42|~w~t~56|~d~t~66|~2f~n", [Name, Seconds, Why, Nodes, Ms])
     ;   Result = resource_error(Limit),
         get_time(T1),
         Seconds is T1 - T0,
-        format("~w~t~28|~3f~t~42|~w~t~56|~w~n", [Name, Seconds, out_of(Limit), '-'])
+        format("~w~t~28|~3f~t~42|~w~t~56|~w~t~66|~2f~n",
+               [Name, Seconds, out_of(Limit), '-', Ms])
     ).
+
+%   CPU milliseconds of a planning call's context: the mean of five
+%   calls stopped before their first expansion.
+context_ms(Domain, State, Plan0, Options, Ms) :-
+    Stop = [max_nodes(0)|Options],
+    pop_search(Domain, State, Plan0, _, Stop),
+    statistics(cputime, C0),
+    forall(between(1, 5, _), pop_search(Domain, State, Plan0, _, Stop)),
+    statistics(cputime, C1),
+    Ms is (C1 - C0)/5*1000.
 
 %!  blocks_instance(+N, +Seed, -State, -Goals) is det.
 %

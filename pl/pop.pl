@@ -108,8 +108,10 @@ waits in the agenda until bindings narrow it or it is the cheapest flaw.
 Best-first (A*) over partial plans, f = number of steps + h, h the
 additive heuristic (h_add, VHPOP's ADD) of the open fluent conditions:
 the cost of a ground atom is the h_add cost of reaching it from State in
-the delete relaxation, computed once per planning call by a Dijkstra pass
-over the ground actions the reachable atoms enable; an open condition
+the delete relaxation (an action instance costs 1 + the sum of its
+preconditions' costs, the least over its derivations when there are
+several), computed once per planning call by a Dijkstra pass over the
+ground actions the reachable atoms enable; an open condition
 with variables costs the least of the atoms it unifies with, and the
 open conditions of a step whose action has variables cost, together, as
 much as those of its cheapest reachable ground instance.  A step with at
@@ -121,6 +123,16 @@ refinements (LCFR), newest first among equals.  Threats are resolved by
 promotion, demotion and, when the threat exists only under a unification,
 separation (an inequality constraint).  Plans seen before (variant) are
 pruned.  A plan may hold at most DB steps (the paper's depth bound).
+
+What a planning call reads from the domain alone (the kinds of its
+predicates, its action schemas with derived preconditions expanded, its
+static rules compiled) is kept between calls, per thread, for as long as
+none of the domain's preconditions/2, achieves/2, deletes/2, `<<`, `<-`
+and static/1 predicates changes (assert, retract, reconsult, abolish);
+a domain whose preconditions/2, `<-` or static/1 clauses are rules is
+read afresh on every call.  Static relations are proved afresh on every
+call: they may read anything (the soccer domain's waypoints change every
+frame).
 
 That is the default strategy; options choose others (Younes & Simmons'
 VHPOP, 2003, has them all):
@@ -400,19 +412,20 @@ condition_kind(Domain, Condition, Kind) :-
 %
 %   What depends on the domain alone (the domain check, the kinds its
 %   clauses give, its static rules, its action schemas and their
-%   triggers) is the larger
-%   part of building a context for the small problems the soccer
-%   planners solve every frame, so it is kept between calls, per thread
-%   (planner threads then share nothing and need no lock), in
-%   domain_cache/4, static_rule/3, static_head/2, schema_cache/5,
-%   schema_trigger/6 and schema_free/4.  An entry is valid while its
-%   stamp is: the generation of the last change to each predicate the
-%   entry was read from (domain_stamp/2).  Domains are (re)loaded and
-%   changed at run time (PDDL tasks, tests), and a stamp sees every
-%   assert, retract, reconsult and abolish.  A stamp cannot see what a
-%   rule's body reads, so a domain whose preconditions/2, `<-` or
-%   static/1 clauses are not all facts is never cached (static relations
-%   and tests are proved per call, so `<<` rules are no obstacle).
+%   triggers) is the larger part of building a context for the small
+%   problems the soccer planners solve every frame, so it is kept
+%   between calls, per thread (planner threads then share nothing and
+%   need no lock), in domain_cache/4, static_rule/3, static_head/2,
+%   schema_cache/5, schema_trigger/6 and schema_free/4.  An entry is
+%   valid while its stamp is: the generation of the last change to each
+%   predicate the entry was read from (domain_stamp/2).  Domains are
+%   (re)loaded and changed at run time (PDDL tasks, tests), and a stamp
+%   sees every assert, retract, reconsult and abolish.  A stamp cannot
+%   see what the body of a clause of those predicates reads, so a domain
+%   whose preconditions/2, `<<`, `<-` or static/1 clauses are not all
+%   facts (`Head << Body` written as a fact is one) is never cached.
+%   What static relations and tests read is no obstacle: they are proved
+%   on every call.
 
 :- thread_local
     domain_cache/4,                     % Domain, Stamp, Kinds, Rules
@@ -875,11 +888,22 @@ domain_schemas(Ctx, Stamp, Extra, Schemas, Kept) :-
         (   domain_cache(Domain, Stamp, _, _)
         ->  forall(retract(schema_cache(Domain, _, Extra, _, Old)),
                    forget_schemas(Old)),
+            schema_cache_size(Max),
+            (   aggregate_all(count, schema_cache(Domain, _, _, _, _), N),
+                N >= Max,
+                retract(schema_cache(Domain, _, _, _, Oldest))
+            ->  forget_schemas(Oldest)
+            ;   true
+            ),
             assertz(schema_cache(Domain, Stamp, Extra, Tests, Schemas)),
             Kept = true
         ;   Kept = false
         )
     ).
+
+%   The most sets of schemas a thread keeps for one domain: one for each
+%   set of state-only fluents it was called with (usually none).
+schema_cache_size(8).
 
 %   schema(Action, Fluents, Checks): one way to apply Action, its derived
 %   preconditions expanded, split into fluents and the rest.

@@ -499,7 +499,15 @@ test(state_only_fluents_are_classified_per_call) :-
     catch(plan(pop_extra, [], [open], _), E, true),
     assertion(E = error(domain_error(fluent, key), _)),
     plan_steps_of(pop_extra, [key], [open], Steps2),
-    assertion(Steps2 == [use_key]).
+    assertion(Steps2 == [use_key]),
+    % more sets of state-only fluents than a thread keeps schemas for
+    forall(between(1, 12, I),
+           (   atom_concat(junk_, I, Junk),
+               plan_steps_of(pop_extra, [Junk, key], [open], StepsI),
+               assertion(StepsI == [use_key])
+           )),
+    catch(plan(pop_extra, [junk_1], [open], _), E2, true),
+    assertion(E2 = error(domain_error(fluent, key), _)).
 
 test(abolished_test_predicate_is_no_condition,
      [ cleanup(( dynamic(pop_tested:allowed/0),
