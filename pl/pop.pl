@@ -17,7 +17,7 @@
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
 :- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
 :- use_module(library(ordsets), [ord_union/3, list_to_ord_set/2]).
-:- use_module(library(pairs), [pairs_values/2, pairs_keys_values/3, group_pairs_by_key/2]).
+:- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
 :- use_module(library(debug), [debug/3]).
@@ -408,7 +408,7 @@ condition_kind(Domain, Condition, Kind) :-
 %   Everything fixed for one planning call: the condition kinds by
 %   predicate, the start atoms by predicate, the h_add costs, the
 %   memo of static-relation solutions and the static rules compiled for
-%   the domain (static_rules/4), or `none`.
+%   the domain (static_rules/3), or `none`.
 %
 %   What depends on the domain alone (the domain check, the kinds its
 %   clauses give, its static rules, its action schemas and their
@@ -525,7 +525,7 @@ remember_domain(Domain, Stamp, Kinds, Rules) :-
 
 forget_domain(Domain) :-
     forall(retract(domain_cache(Domain, _, _, Rules)),
-           (   Rules = rules(Id, _)
+           (   Rules = rules(Id)
            ->  retractall(static_rule(Id, _, _)),
                retractall(static_head(Id, _))
            ;   true
@@ -687,13 +687,9 @@ static_solutions(Ctx, Goal, Sols) :-
 prove_static(Ctx, Goal) :-
     ctx_domain(Ctx, Domain),
     arg(6, Ctx, Rules),
-    (   Rules = rules(Id, PIs),
-        pi_of(Goal, PI),
-        get_assoc(PI, PIs, _)
-    ->  (   \+ \+ static_head(Id, Goal)
-        ->  static_rule(Id, Ctx, Goal)
-        ;   Domain:Goal
-        )
+    (   Rules = rules(Id),
+        \+ \+ static_head(Id, Goal)
+    ->  static_rule(Id, Ctx, Goal)
     ;   current_predicate(Domain:(<<)/2),
         \+ \+ clause(Domain:(Goal << _), _)
     ->  Domain:(Goal << Body),
@@ -704,17 +700,19 @@ prove_static(Ctx, Goal) :-
 %   A proof of a static relation runs through the conjuncts of its
 %   rules, each of them classified (prove_body/2) again and again: the
 %   soccer domain's rules enumerate the waypoints, and the look-ups and
-%   meta-calls cost more than the proof.  Rules is rules(Id, PIs): the
-%   `<<` clauses of the predicates PIs are compiled, in clause order,
-%   into clauses `static_rule(Id, Ctx, Head) :- Body`, each conjunct of
-%   Body classified once, as prove_body/2 would: `X \= Y` itself, a
-%   static relation as static_goal/2 (memoised in Ctx), any other goal
-%   called in Domain (through call/1 when it is a control construct, so
-%   that a cut in it stays local, as in prove_body/2's meta-call), and
-%   static_head(Id, Head) facts.  Only predicates with a rule whose body
-%   is more than `true` are compiled (a PDDL domain's thousands of facts
-%   are proved as well by calling them), and none with a conjunct
-%   unbound in the clause (known only once it runs).
+%   meta-calls cost more than the proof.  Rules is rules(Id): the `<<`
+%   clauses of some predicates are compiled, all of a predicate's in
+%   clause order, into clauses `static_rule(Id, Ctx, Head) :- Body`,
+%   with static_head(Id, Head) facts, each conjunct of Body classified
+%   once, as prove_body/2 would: `X \= Y` itself, a static relation as
+%   static_goal/2 (memoised in Ctx), any other goal called in Domain
+%   (through call/1 when it is a control construct, so that a cut in it
+%   stays local, as in prove_body/2's meta-call).  A goal no compiled
+%   head matches is proved as before: a predicate is compiled whole, so
+%   none of its `<<` clauses matches it either.  Only predicates with a
+%   rule whose body is more than `true` are compiled (a PDDL domain's
+%   thousands of facts are proved as well by calling them), and none
+%   with a conjunct unbound in the clause (known only once it runs).
 static_rules(Domain, Kinds, Rules) :-
     (   current_predicate(Domain:(<<)/2)
     ->  findall(PI, ( clause(Domain:(H << B), true),
@@ -739,9 +737,7 @@ static_rules(Domain, Kinds, Rules) :-
                    assertz((static_rule(Id, Ctx, H) :- Body)),
                    assertz(static_head(Id, H))
                )),
-        pairs_keys_values(Pairs, PIs, PIs),
-        list_to_assoc(Pairs, PIAssoc),
-        Rules = rules(Id, PIAssoc)
+        Rules = rules(Id)
     ).
 
 compilable_static(Domain, N/A) :-
