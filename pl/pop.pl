@@ -129,8 +129,9 @@ predicates, its action schemas with derived preconditions expanded, its
 static rules compiled) is kept between calls, per thread, for as long as
 none of the domain's preconditions/2, achieves/2, deletes/2, `<<`, `<-`
 and static/1 predicates changes (assert, retract, reconsult, abolish);
-a domain whose preconditions/2, `<-` or static/1 clauses are rules is
-read afresh on every call.  Static relations are proved afresh on every
+a domain with a rule among its preconditions/2, `<<`, `<-` or static/1
+clauses (`Head << Body` written as a fact is none) is read afresh on
+every call.  Static relations are proved afresh on every
 call: they may read anything (the soccer domain's waypoints change every
 frame).
 
@@ -836,8 +837,8 @@ body_conditions(C, [C]).
 %
 %   The maps the pass updates per atom and per instance are tries (one
 %   C call per look-up or insertion, where an assoc costs a Prolog
-%   descent and rebuild); the costs are small integers, so the queue
-%   holds each atom only when its offered cost improves.
+%   descent and rebuild), and an atom joins the queue again only when
+%   it is offered a lower cost than before.
 
 relaxed_costs(Ctx, Schemas, State, h(Costs, ByPI, Actions, Achievers)) :-
     trie_new(Costs),
