@@ -45,11 +45,13 @@ the middle league until field_grid_configure/1 is called.
 %   The original's cell: 2.20 m / 28 columns by 1.80 m / 23 rows.
 original_cell(2.2/28, 1.8/23).
 
-:- dynamic grid_value/2.
+:- dynamic grid_value/2, grid_dims/6.
 
 %   grid_value(Key, Value): one fact per key of the configured geometry,
 %   so that a lookup (hundreds a frame) copies one number out of the
-%   database, not the whole geometry dict.
+%   database, not the whole geometry dict. grid_dims(Length, Width,
+%   Cols, Rows, CellW, CellH): the grid in one fact, for the conversions
+%   between points and cells that every object needs every frame.
 
 %!  field_grid_configure(+Field:dict) is det.
 %
@@ -84,7 +86,9 @@ field_grid_configure(Field) :-
     dict_pairs(Grid, _, Pairs),
     with_mutex(field_grid,
                (   retractall(grid_value(_, _)),
-                   forall(member(K-V, Pairs), assertz(grid_value(K, V)))
+                   retractall(grid_dims(_, _, _, _, _, _)),
+                   forall(member(K-V, Pairs), assertz(grid_value(K, V))),
+                   assertz(grid_dims(L, W, Cols, Rows, CW, CH))
                )).
 
 %!  field_geometry(?Key, -Value) is nondet.
@@ -116,14 +120,12 @@ default_value(dt_s, 0.016666666666666666).
 %!  grid_size(-Cols:int, -Rows:int) is det.
 
 grid_size(Cols, Rows) :-
-    geo(cols, Cols),
-    geo(rows, Rows).
+    grid_dims(_, _, Cols, Rows, _, _).
 
 %!  cell_size(-WidthM:float, -HeightM:float) is det.
 
 cell_size(CW, CH) :-
-    geo(cell_w, CW),
-    geo(cell_h, CH).
+    grid_dims(_, _, _, _, CW, CH).
 
 %!  point_to_cell_position(?X, ?Y, ?Cell) is det.
 %
@@ -159,10 +161,7 @@ error:has_type(cell, cell(C, R)) :-
     !.
 
 point_cell(X, Y, C, R) :-
-    geo(length, L),
-    geo(width, W),
-    grid_size(Cols, Rows),
-    cell_size(CW, CH),
+    grid_dims(L, W, Cols, Rows, CW, CH),
     C is max(1, min(Cols, floor((X + L/2)/CW) + 1)),
     R is max(1, min(Rows, floor((Y + W/2)/CH) + 1)).
 
@@ -173,14 +172,11 @@ point_cell(X, Y, C, R) :-
 %   @error domain_error(grid_cell, Cell) when Cell is outside the grid.
 
 cell_center(cell(C, R), X, Y) :-
-    grid_size(Cols, Rows),
+    grid_dims(L, W, Cols, Rows, CW, CH),
     (   integer(C), integer(R), between(1, Cols, C), between(1, Rows, R)
     ->  true
     ;   domain_error(grid_cell, cell(C, R))
     ),
-    geo(length, L),
-    geo(width, W),
-    cell_size(CW, CH),
     X is (C - 0.5)*CW - L/2,
     Y is (R - 0.5)*CH - W/2.
 

@@ -302,8 +302,10 @@ ball_at_front(sizes(Size, BR), ball(BX, BY, _, _),
               robot(_, _, X, Y, Th, _, _, _), Slack) :-
     DX is BX - X,
     DY is BY - Y,
-    Fwd is DX*cos(Th) + DY*sin(Th),
-    Lat is -DX*sin(Th) + DY*cos(Th),
+    Cos is cos(Th),
+    Sin is sin(Th),
+    Fwd is DX*Cos + DY*Sin,
+    Lat is -DX*Sin + DY*Cos,
     Fwd >= Size/2 - 0.005,
     Fwd =< Size/2 + BR + 0.025 + Slack,
     abs(Lat) =< Size/2 - 0.005 + Slack.
