@@ -123,10 +123,9 @@ num(Key, V0, V) :-
     (   integer(V0)
     ->  V is float(V0)
     ;   float(V0)
-    ->  (   float_class(V0, C),
-            memberchk(C, [nan, infinite])
-        ->  bad_frame(not_finite(Key))
-        ;   V = V0
+    ->  (   abs(V0) =< 1.7976931348623157e308  % false for NaN and the infinities
+        ->  V = V0
+        ;   bad_frame(not_finite(Key))
         )
     ;   bad_frame(not_a_number(Key))
     ).

@@ -104,6 +104,18 @@ test(nan_field, [error(bad_frame(not_finite(ball-x)))]) :-
     frame(N, 0, [], F),
     frame_world(F, blue, _).
 
+test(infinite_field, [error(bad_frame(not_finite(ball-x)))]) :-
+    N is -inf,
+    frame(N, 0, [], F),
+    frame_world(F, blue, _).
+
+test(largest_finite_number_is_a_number) :-
+    N is 1.7976931348623157e308,
+    frame(N, 0, [], F),
+    frame_world(F, blue, W),
+    W.ball = ball(X, _, _, _),
+    assertion(X =:= N).
+
 test(bad_robot_list, [error(bad_frame(robots_not_a_list))]) :-
     frame(0, 0, foo, F),
     frame_world(F, blue, _).
