@@ -283,8 +283,7 @@ in_own_penalty_area(X, Y) :-
 %   The nearest point to (X0, Y0) at least half a robot inside the walls.
 
 clamp_to_field(X0, Y0, X, Y) :-
-    geo(length, L),
-    geo(width, W),
+    grid_dims(L, W, _, _, _, _),
     geo(robot_size_m, S),
     MX is L/2 - S*0.6,
     MY is W/2 - S*0.6,
