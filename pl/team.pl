@@ -568,16 +568,15 @@ decide(World, Beliefs, State0, State, Wheels) :-
         (   State02.sync == true
         ->  % only the planners posted answer this frame: the other
             % robots' wheels are worked out while those planners think
-            partition(posted_mate(Posted), World.mates, Waiting, Others),
-            foldl(robot_wheels(World, Beliefs, Desires, []), Others,
-                  []-State02, Wheels1-State03),
-            planners_actions(World.seq, Posted, State03, State04, Actions),
-            foldl(robot_wheels(World, Beliefs, Desires, Actions), Waiting,
-                  Wheels1-State04, Wheels2-State)
-        ;   planners_actions(World.seq, Posted, State02, State03, Actions),
-            foldl(robot_wheels(World, Beliefs, Desires, Actions), World.mates,
-                  []-State03, Wheels2-State)
-        )
+            partition(posted_mate(Posted), World.mates, Waiting, Others)
+        ;   Waiting = World.mates,
+            Others = []
+        ),
+        foldl(robot_wheels(World, Beliefs, Desires, []), Others,
+              []-State02, Wheels1-State03),
+        planners_actions(World.seq, Posted, State03, State04, Actions),
+        foldl(robot_wheels(World, Beliefs, Desires, Actions), Waiting,
+              Wheels1-State04, Wheels2-State)
     ;   Desires = [],
         foldl(robot_wheels(World, Beliefs, Desires, []), World.mates,
               []-State0, Wheels2-State)
