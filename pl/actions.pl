@@ -179,7 +179,8 @@ intention_wheels(I, _, _, _) :-
 planned_shot(World, Robot, W) :-
     shot_target(World, Robot, T),
     max_speed(V),
-    approach_ball(World, Robot, T, [speed(V), intercept(true), along_walls(true)], W).
+    approach_ball(World, Robot, T,
+                  [speed(V), intercept(true), along_walls(true), strike(true)], W).
 
 %   The ball is near enough in front of a robot (on its side towards
 %   the opponent goal) for it to go through the ball at the goal.
@@ -307,6 +308,18 @@ avoid_obstacles(World, Name, X, Y, TX, TY, AX, AY) :-
         AY = TY
     ).
 
+%   The ball's centre lies in front of the robot's face, within
+%   strike_reach_m/2 of the robot's centre and strike_face_m/1 of its
+%   axis (robot frame).
+ball_on_face(X, Y, Th, BX, BY) :-
+    Fwd is (BX - X)*cos(Th) + (BY - Y)*sin(Th),
+    Side is -(BX - X)*sin(Th) + (BY - Y)*cos(Th),
+    strike_reach_m(Reach),
+    strike_face_m(Face),
+    Fwd > 0.0,
+    Fwd < Reach,
+    abs(Side) < Face.
+
 %!  approach_ball(+World, +Robot, +Target, +Options, -Wheels) is det.
 %
 %   Wheel speeds that bring Robot behind the ball on the line from
@@ -347,7 +360,19 @@ approach_ball(World, Robot, point(GX, GY), Options, Wheels) :-
     field_geometry(robot_size_m, Behind),
     push_cone(Margin, Lat0, Widening, MaxHeadErr),
     beside_ball_m(Beside),
-    (   Along < -Margin,
+    (   option(strike(true), Options),
+        World.ball = ball(NowX, NowY, _, _),
+        ball_on_face(X, Y, Th, NowX, NowY),
+        strike_cone_rad(MaxStrikeErr),
+        abs(HeadErr) < MaxStrikeErr
+    ->  % the ball at the robot's face: turn the face onto the target
+        % while driving through, so the ball leaves along the target
+        % line even from a robot that stands off it
+        strike_gain(StrikeGain),
+        Omega is StrikeGain*HeadErr,
+        wheels_for(Speed, Omega, L, R),
+        Wheels = wheels(L, R)
+    ;   Along < -Margin,
         abs(Lat) < Lat0 + Widening*abs(Along),
         abs(HeadErr) < MaxHeadErr
     ->  % behind the ball and facing the target: push through it
@@ -596,6 +621,23 @@ avoid_corridor(0.05, 0.35, 0.1, 0.13).
 %   ball still leaves the robot's face forwards), pushes through it.
 push_cone(0.02, 0.025, 0.15, 0.6).
 
+%   With strike(true), a ball whose centre is at most 11 cm ahead of
+%   the robot's centre (a 4 cm gap between face and ball) and within
+%   3 cm of its axis (the face is 7.5 cm wide) is struck: the robot
+%   drives at full speed while it turns its face onto the line from the
+%   ball to the target, at 30 rad/s per rad of error (a 25 degree turn
+%   in three frames), as long as that line is within 45 degrees of its
+%   heading. In the simulator a ball on the penalty mark, struck so
+%   from the kicker's place kick pose, crosses the goal line 16-17 cm
+%   off the goal's axis for an aim 2 cm inside the post, at 1.2 m/s;
+%   the push below (gain 8 towards a point 25 cm beyond the ball) sends
+%   it 4 cm off, at the goalkeeper.
+strike_reach_m(0.11).
+strike_face_m(0.03).
+strike_gain(30.0).
+strike_cone_rad(V) :-
+    V is pi/4.
+
 %   It aims 25 cm beyond the ball while pushing: far enough that the
 %   heading does not swing as the robot reaches the ball.
 push_through_m(0.25).
@@ -656,5 +698,5 @@ pass_lead_s(0.3).
 %   goal's centre: inside the posts by a ball's width, 4 cm, of the
 %   0.4 m goal. A goal mouth with no opponent in front of it counts as
 %   10 m clear, farther than any field's diagonal.
-aim_spread(0.3).
+aim_spread(0.4).
 open_goal_clearance_m(10.0).
