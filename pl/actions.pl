@@ -511,7 +511,9 @@ smallest_positive(T1, T2, T) :-
 %
 %   The point of the opponent goal mouth to shoot at: of three aim
 %   points across the goal, the one farthest from every opponent's line
-%   of defence (its distance to the segment ball -> aim point).
+%   of defence (its distance to the segment ball -> aim point), an
+%   opponent counted where it stands and where it gets first along its
+%   heading (reach_along_heading_m/1).
 %
 %   @error type_error(dict, World).
 
@@ -543,10 +545,15 @@ last_pair([_|Ps], P) :-
     last_pair(Ps, P).
 
 clearance(World, BX, BY, GX, GY, Clear) :-
+    reach_along_heading_m(Reach),
     findall(D,
             ( member(Opp, World.opps),
-              robot_x(Opp, OX),
-              robot_y(Opp, OY),
+              robot_x(Opp, OX0),
+              robot_y(Opp, OY0),
+              robot_theta(Opp, OTh),
+              member(K, [0.0, 1.0, -1.0]),
+              OX is OX0 + K*Reach*cos(OTh),
+              OY is OY0 + K*Reach*sin(OTh),
               segment_distance(BX, BY, GX, GY, OX, OY, D)
             ),
             Ds),
@@ -694,9 +701,15 @@ arrived_m(0.03).
 %   time over a typical pass of 30 cm at its speed off a push.
 pass_lead_s(0.3).
 
-%   The shot's aim points lie at 0 and +-30 % of the goal width from the
-%   goal's centre: inside the posts by a ball's width, 4 cm, of the
-%   0.4 m goal. A goal mouth with no opponent in front of it counts as
+%   The shot's aim points lie at 0 and +-40 % of the goal width from the
+%   goal's centre: 4 cm inside the posts of the 0.4 m goal, the ball's
+%   edge 2 cm inside them. A goal mouth with no opponent in front of it counts as
 %   10 m clear, farther than any field's diagonal.
 aim_spread(0.4).
+%   An opponent stands in the way of a shot from where it is and from
+%   where it gets first: a differential-drive robot moves along its
+%   heading, forwards or backwards, and covers 10 cm that way in the
+%   quarter second a shot takes to the goal from the penalty mark,
+%   while it must turn before it moves sideways.
+reach_along_heading_m(0.1).
 open_goal_clearance_m(10.0).
