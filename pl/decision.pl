@@ -10,12 +10,14 @@
             decision_frame/3,           % +Frame, +Decision0, -Decision
             decision_sent/3,            % +Wheels, +Decision0, -Decision
             unchanged_for/5,            % +Name, +Busy, +Marks, +Posted, +Now
+            area_guarded_wheels/4,      % +World, +Robot, +Wheels0, -Wheels
             intention_timeout/2         % ?Action, -Seconds
           ]).
 :- encoding(utf8).
 :- set_prolog_flag(optimise, true).  % compiled arithmetic: every frame counts
 :- use_module(library(lists), [member/2, reverse/2, selectchk/3]).
 :- use_module(library(apply), [foldl/4, foldl/6, include/3, exclude/3]).
+:- use_module(library(aggregate), [aggregate_all/3]).
 :- use_module(library(error), [must_be/2]).
 :- use_module(library(record), [(record)/1, op(_, _, record)]).
 :- use_module(goalgen, [team_desires/5, steady_desires/4,
@@ -23,10 +25,12 @@
 :- use_module(simple, [simple_action/4]).
 :- use_module(reactive, [rakiduam_step/4, rakiduam_wheels/2,
                          rakiduam_commanded/3]).
-:- use_module(actions, [execute_action/3]).
+:- use_module(actions, [execute_action/3, drive_to/5]).
+:- use_module(field_grid, [field_geometry/2]).
 :- use_module(goalkeeper, [goalkeeper_intention/3]).
 :- use_module(representation, [intention_achieved/2]).
-:- use_module(perceptions, [robot_name/2, robot_id/2]).
+:- use_module(perceptions, [robot_name/2, robot_id/2, robot_x/2, robot_y/2,
+                            robot_theta/2, robot_vx/2, robot_vy/2]).
 
 /** <module> The decision: what each robot of a team does this frame
 
@@ -83,7 +87,10 @@ at the robot's front (`intention`); the goal's cell held once reached
 deliberating field player, `reactive` for every robot of a team that
 does not deliberate). A deliberating team's goalkeeper plays
 goalkeeper.pl's rules (`keeper`). Each command names the source, so the
-statistics can say how much of the play the plans drove.
+statistics can say how much of the play the plans drove. A deliberating
+team's field players' wheels, whatever their source, pass
+area_guarded_wheels/4: no wheels take one into the own goal area or
+make it the fourth robot in the own penalty area (FIRA's penalty kicks).
 */
 
 :- record decision(players:list=[], deliberating:boolean=false,
@@ -296,7 +303,16 @@ robot_command(World, Beliefs, Desires, Actions, Robot,
     robot_id(Robot, Id),
     intention(World, Beliefs, Desires, Actions, Name, Dec0, I, Source, Dec),
     functor(I, Kind, _),
-    intention_wheels(I, World, Dec0, Id, Wheels).
+    intention_wheels(I, World, Dec0, Id, Wheels0),
+    team_wheels(Dec0, World, Robot, Wheels0, Wheels).
+
+%   A deliberating team's wheels keep out of the fouls of the goal-area
+%   rules; a team that does not deliberate plays its strategy as it is.
+team_wheels(Dec, World, Robot, Wheels0, Wheels) :-
+    (   decision_deliberating(Dec, true)
+    ->  area_guarded_wheels(World, Robot, Wheels0, Wheels)
+    ;   Wheels = Wheels0
+    ).
 
 %   Rakiduam's wheels were given for the whole team by decision_frame/3
 %   (none for a robot the frame did not have); any other intention is
@@ -430,9 +446,145 @@ fallback_wheels(World, Dec, Commands) :-
               player_role(Dec, Name, Role),
               fallback_intention(World, Dec, Name, Role, I),
               functor(I, Kind, _),
-              intention_wheels(I, World, Dec, Id, Wheels)
+              intention_wheels(I, World, Dec, Id, Wheels0),
+              team_wheels(Dec, World, Robot, Wheels0, Wheels)
             ),
             Commands).
+
+%!  area_guarded_wheels(+World, +Robot, +Wheels0, -Wheels) is det.
+%
+%   Wheels0 for Robot (a team-mate of World), unless they would commit
+%   a foul of FIRA's goal-area rules (docs/protocol.md): a penalty kick
+%   when the team has more than one robot in its own goal area or more
+%   than three in its own penalty area, a robot being in an area when
+%   its centre is. The goalkeeper (robot 0) always counts as the one in
+%   the goal area and as one of the three in the penalty area, and
+%   keeps its wheels. For a field player, area by area (the goal area
+%   first):
+%
+%     - inside the area, with the keeper and the other field players
+%       inside already at the limit: it drives out, to the nearest
+%       point area_margin_m/1 outside the area;
+%     - outside it, but its centre or the point its velocity and its
+%       wheels' speed take it to in area_lookahead_s/1 within
+%       area_margin_m/1 of the area, with the keeper and the other
+%       field players that are there (inside, or within the margin now
+%       or by their velocity) at the limit: it drives to that point
+%       outside the margin, which is where it stands when it is
+%       already outside the margin (it brakes and holds).
+%
+%   Robots about to enter count for each other, so two arriving in the
+%   same frame are both held; a robot inside keeps its place against
+%   those arriving.
+
+area_guarded_wheels(World, Robot, Wheels0, Wheels) :-
+    (   robot_id(Robot, Id),
+        Id =\= 0,
+        area_rule(DepthKey, WidthKey, Max),
+        area_box(DepthKey, WidthKey, Box),
+        area_exit(World, Robot, Wheels0, Box, Max, Exit)
+    ->  drive_to(World, Robot, Exit, [avoid(false)], Wheels)
+    ;   Wheels = Wheels0
+    ).
+
+%   The goal-area rules the referee judges: the area (its depth and
+%   width keys in the field geometry) and the most robots a team may
+%   have in its own.
+area_rule(goal_area_depth_m, goal_area_width_m, 1).
+area_rule(penalty_area_depth_m, penalty_area_width_m, 3).
+
+%   How far (m) outside an area a robot counts as arriving, and is held
+%   or led out to: about half a robot, the distance the robots' traction
+%   stops one from a cruising speed within a few frames.
+area_margin_m(0.04).
+
+%   How far ahead (s) a robot's velocity and wheels are followed to see
+%   whether it enters an area: six frames, at the wheels' limit 7 cm.
+area_lookahead_s(0.1).
+
+%   box(Front, HalfWidth): the area is the points with X =< Front and
+%   |Y| =< HalfWidth in the team frame (the goal box behind the line
+%   included, as the referee judges).
+area_box(DepthKey, WidthKey, box(Front, HalfWidth)) :-
+    field_geometry(length, L),
+    field_geometry(DepthKey, D),
+    field_geometry(WidthKey, W),
+    Front is -L/2 + D,
+    HalfWidth is W/2.
+
+area_exit(World, Robot, wheels(L, R), Box, Max, Exit) :-
+    robot_x(Robot, X),
+    robot_y(Robot, Y),
+    area_margin_m(M),
+    (   in_box(Box, 0.0, X, Y)
+    ->  robot_name(Robot, Name),
+        aggregate_all(count,
+                      ( other_field_player(World, Name, O),
+                        robot_x(O, OX), robot_y(O, OY),
+                        in_box(Box, 0.0, OX, OY)
+                      ),
+                      Others)
+    ;   robot_theta(Robot, Th),
+        area_lookahead_s(H),
+        V is (L + R)/2,
+        robot_vx(Robot, VX),
+        robot_vy(Robot, VY),
+        PX is X + H*(VX + V*cos(Th)),
+        PY is Y + H*(VY + V*sin(Th)),
+        (   in_box(Box, M, X, Y)
+        ->  true
+        ;   in_box(Box, M, PX, PY)
+        ),
+        robot_name(Robot, Name),
+        aggregate_all(count,
+                      ( other_field_player(World, Name, O),
+                        arriving(Box, M, O)
+                      ),
+                      Others)
+    ),
+    Others + 2 > Max,
+    exit_point(Box, M, X, Y, Exit).
+
+other_field_player(World, Name, Robot) :-
+    member(Robot, World.mates),
+    robot_id(Robot, Id),
+    Id =\= 0,
+    robot_name(Robot, Other),
+    Other \== Name.
+
+%   Robot is in the area, within Margin of it, or heading there.
+arriving(Box, Margin, Robot) :-
+    robot_x(Robot, X),
+    robot_y(Robot, Y),
+    (   in_box(Box, Margin, X, Y)
+    ->  true
+    ;   area_lookahead_s(H),
+        robot_vx(Robot, VX),
+        robot_vy(Robot, VY),
+        PX is X + H*VX,
+        PY is Y + H*VY,
+        in_box(Box, Margin, PX, PY)
+    ).
+
+in_box(box(Front, HalfWidth), Margin, X, Y) :-
+    X =< Front + Margin,
+    abs(Y) =< HalfWidth + Margin.
+
+%   The nearest point to (X, Y) just outside the area widened by
+%   Margin, through its front or its side; (X, Y) itself when it is
+%   outside already.
+exit_point(Box, Margin, X, Y, point(EX, EY)) :-
+    Out is Margin + 0.01,
+    (   in_box(Box, Out, X, Y)
+    ->  Box = box(Front, HalfWidth),
+        ToFront is Front + Out - X,
+        ToSide is HalfWidth + Out - abs(Y),
+        (   ToFront =< ToSide
+        ->  EX is Front + Out + 0.01, EY = Y
+        ;   EX = X, EY is sign(Y + 1.0e-9)*(HalfWidth + Out + 0.01)
+        )
+    ;   EX = X, EY = Y
+    ).
 
 %!  decision_frame(+Frame:dict, +Decision0, -Decision) is det.
 %

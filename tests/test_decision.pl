@@ -20,12 +20,20 @@ players(['kiñe'-goalkeeper, epu-defender(0), kula-defender(1),
 
 %   Five blue robots in their kick-off places, the ball at Ball, at sim
 %   time T.
-world(T, BX-BY, World, Beliefs) :-
-    Poses = [0-(-1.0)-0.0, 1-(-0.6)-(-0.3), 2-(-0.6)-0.3,
-             3-(-0.2)-(-0.3), 4-(-0.2)-0.3],
-    findall(_{team:"blue", id:Id, x:X, y:Y, theta:0.0, vx:0.0, vy:0.0,
+world(T, Ball, World, Beliefs) :-
+    posed_world(T, Ball,
+                [0-(-1.0)-0.0-0.0, 1-(-0.6)-(-0.3)-0.0, 2-(-0.6)-0.3-0.0,
+                 3-(-0.2)-(-0.3)-0.0, 4-(-0.2)-0.3-0.0],
+                World, Beliefs).
+
+%   The same with the blue robots at Poses (Id-X-Y-Theta, at rest; Theta
+%   an expression).
+posed_world(T, BX-BY, Poses, World, Beliefs) :-
+    findall(_{team:"blue", id:Id, x:X, y:Y, theta:Th, vx:0.0, vy:0.0,
               omega:0.0},
-            member(Id-X-Y, Poses),
+            ( member(Id-X-Y-Th0, Poses),
+              Th is float(Th0)
+            ),
             Robots),
     Frame = _{type:"frame", seq:1, t:T, half:1, play_mode:"play",
               kickoff_team:null, score:_{blue:0, yellow:0},
@@ -218,5 +226,85 @@ test(a_dribble_moves_the_ball_with_the_carrier) :-
               waiting_at(meli, cell(10, 5))],
     assertion(unchanged_for(meli, [meli], marks([], []), Carry0-in_goal(ball),
                             Carry1-in_goal(ball))).
+
+%   The goal-area rules (middle league, blue's team frame is the field's):
+%   the goal area is x =< -0.95, |y| =< 0.25, the penalty area
+%   x =< -0.75, |y| =< 0.4; the keeper kiñe stands in both at (-1.05, 0).
+
+guard_world(Poses, W) :-
+    posed_world(0.5, 0.3-0.1, [0-(-1.05)-0.0-0.0|Poses], W, _).
+
+test(a_field_player_in_the_goal_area_drives_out) :-
+    % epu at (-1.0, 0.1) facing +x, its wheels backing it into the goal:
+    % the nearest way out is the front, 0.05 past the area's edge plus
+    % 0.01: (-0.89, 0.1), straight ahead 0.11 m, within the 0.15 m
+    % slow radius: 1.2 * 0.11/0.15 = 0.88 m/s on both wheels
+    guard_world([1-(-1.0)-0.1-0.0, 3-0.5-0.0-0.0], W),
+    mate(W, epu, Epu),
+    area_guarded_wheels(W, Epu, wheels(-0.5, -0.5), wheels(L, R)),
+    assertion(abs(L - 0.88) < 1.0e-6),
+    assertion(abs(R - 0.88) < 1.0e-6).
+
+test(a_field_player_about_to_enter_the_goal_area_is_held) :-
+    % epu at (-0.85, 0) facing the goal at 1 m/s: in 0.1 s at -0.95,
+    % inside the area widened by 0.04, the keeper already there; it
+    % stands outside the widened area: it brakes where it is
+    guard_world([1-(-0.85)-0.0-pi, 3-0.5-0.0-0.0], W),
+    mate(W, epu, Epu),
+    area_guarded_wheels(W, Epu, wheels(1.0, 1.0), Wheels),
+    assertion(Wheels == wheels(0.0, 0.0)),
+    % driving away from it (backwards, facing the goal) it goes on
+    area_guarded_wheels(W, Epu, wheels(-1.0, -1.0), Away),
+    assertion(Away == wheels(-1.0, -1.0)).
+
+test(a_fourth_robot_is_held_out_of_the_penalty_area) :-
+    % epu and kula in the penalty area with the keeper; meli at
+    % (-0.65, 0) facing it at 1 m/s would be at -0.75 in 0.1 s: held
+    guard_world([1-(-0.85)-0.3-0.0, 2-(-0.85)-(-0.3)-0.0,
+                 3-(-0.65)-0.0-pi], W),
+    mate(W, meli, Meli),
+    area_guarded_wheels(W, Meli, wheels(1.0, 1.0), Wheels),
+    assertion(Wheels == wheels(0.0, 0.0)),
+    % with kula up field, meli is the third: it goes in
+    guard_world([1-(-0.85)-0.3-0.0, 2-(-0.5)-(-0.3)-0.0,
+                 3-(-0.65)-0.0-pi], W2),
+    mate(W2, meli, Meli2),
+    area_guarded_wheels(W2, Meli2, wheels(1.0, 1.0), Wheels2),
+    assertion(Wheels2 == wheels(1.0, 1.0)).
+
+test(two_robots_arriving_together_are_both_led_out) :-
+    % epu in the penalty area; kula and meli at x = -0.73, 0.02 past
+    % its edge (within the 0.04 margin), each counting the other: both
+    % make for (-0.69, their row), 0.04 m straight ahead: 1.2 * 0.04/0.15
+    guard_world([1-(-0.85)-0.3-0.0, 2-(-0.73)-(-0.1)-0.0,
+                 3-(-0.73)-0.1-0.0], W),
+    forall(member(Name, [kula, meli]),
+           (   mate(W, Name, Robot),
+               area_guarded_wheels(W, Robot, wheels(-1.0, -1.0),
+                                   wheels(L, R)),
+               assertion(abs(L - 0.32) < 1.0e-6),
+               assertion(abs(R - 0.32) < 1.0e-6)
+           )).
+
+test(the_goalkeeper_and_a_team_that_does_not_deliberate_keep_their_wheels) :-
+    guard_world([1-(-1.0)-0.1-0.0, 3-0.5-0.0-0.0], W),
+    mate(W, 'kiñe', Keeper),
+    area_guarded_wheels(W, Keeper, wheels(-0.5, -0.5), KW),
+    assertion(KW == wheels(-0.5, -0.5)),
+    % epu in the goal area: a deliberating team's command for it drives
+    % it out, the fallback of a team without planners plays on
+    posted_worlds_commands(W, Deliberating, Reactive),
+    mate(W, epu, Epu),
+    area_guarded_wheels(W, Epu, Reactive, Out),
+    assertion(Deliberating == Out),
+    assertion(Reactive \== Out).
+
+posted_worlds_commands(W, DW, RW) :-
+    players(Players),
+    mate(W, epu, Epu),
+    make_decision([players(Players), deliberating(true)], D),
+    decision_wheels(W, [], [], [Epu], D, _, [command(_, epu, _, _, DW)]),
+    make_decision([players(Players)], R),
+    decision_wheels(W, [], [], [Epu], R, _, [command(_, epu, _, _, RW)]).
 
 :- end_tests(decision).
