@@ -463,15 +463,14 @@ fallback_wheels(World, Dec, Commands) :-
 %   first):
 %
 %     - inside the area, with the keeper and the other field players
-%       inside already at the limit: it drives out, to the nearest
-%       point area_margin_m/1 outside the area;
+%       inside already at the limit: it drives out, up field to just
+%       past area_margin_m/1 in front of the area;
 %     - outside it, but its centre or the point its velocity and its
 %       wheels' speed take it to in area_lookahead_s/1 within
 %       area_margin_m/1 of the area, with the keeper and the other
 %       field players that are there (inside, or within the margin now
-%       or by their velocity) at the limit: it drives to that point
-%       outside the margin, which is where it stands when it is
-%       already outside the margin (it brakes and holds).
+%       or by their velocity) at the limit: beside the area it drives
+%       out up field the same way, in front of it it brakes and holds.
 %
 %   Robots about to enter count for each other, so two arriving in the
 %   same frame are both held; a robot inside keeps its place against
@@ -570,20 +569,17 @@ in_box(box(Front, HalfWidth), Margin, X, Y) :-
     X =< Front + Margin,
     abs(Y) =< HalfWidth + Margin.
 
-%   The nearest point to (X, Y) just outside the area widened by
-%   Margin, through its front or its side; (X, Y) itself when it is
-%   outside already.
-exit_point(Box, Margin, X, Y, point(EX, EY)) :-
+%   Where a robot at (X, Y) leaves the area widened by Margin: straight
+%   up field, just past the area's front, when it stands no further up
+%   field than that (inside the area or beside it, at the end wall,
+%   where the opponents push it along the wall into the area: stepping
+%   away from the wall gets it out of their way); (X, Y) itself, to
+%   brake and hold, when it is in front of the area.
+exit_point(box(Front, _), Margin, X, Y, point(EX, Y)) :-
     Out is Margin + 0.01,
-    (   in_box(Box, Out, X, Y)
-    ->  Box = box(Front, HalfWidth),
-        ToFront is Front + Out - X,
-        ToSide is HalfWidth + Out - abs(Y),
-        (   ToFront =< ToSide
-        ->  EX is Front + Out + 0.01, EY = Y
-        ;   EX = X, EY is sign(Y + 1.0e-9)*(HalfWidth + Out + 0.01)
-        )
-    ;   EX = X, EY = Y
+    (   X =< Front + Out
+    ->  EX is Front + Out + 0.01
+    ;   EX = X
     ).
 
 %!  decision_frame(+Frame:dict, +Decision0, -Decision) is det.

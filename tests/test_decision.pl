@@ -7,7 +7,7 @@
 :- use_module('../pl/decision').
 :- use_module('../pl/perceptions', [frame_world/3, world_beliefs/4,
                                     empty_memory/1, team_robot/3]).
-:- use_module('../pl/actions', [execute_action/3]).
+:- use_module('../pl/actions', [execute_action/3, drive_to/5]).
 :- use_module('../pl/simple', [simple_action/4]).
 :- use_module('../pl/goalkeeper', [goalkeeper_intention/3]).
 :- use_module('../pl/field_grid', [field_grid_configure/1,
@@ -236,8 +236,8 @@ guard_world(Poses, W) :-
 
 test(a_field_player_in_the_goal_area_drives_out) :-
     % epu at (-1.0, 0.1) facing +x, its wheels backing it into the goal:
-    % the nearest way out is the front, 0.05 past the area's edge plus
-    % 0.01: (-0.89, 0.1), straight ahead 0.11 m, within the 0.15 m
+    % out up field, 0.05 past the area's front plus 0.01:
+    % (-0.89, 0.1), straight ahead 0.11 m, within the 0.15 m
     % slow radius: 1.2 * 0.11/0.15 = 0.88 m/s on both wheels
     guard_world([1-(-1.0)-0.1-0.0, 3-0.5-0.0-0.0], W),
     mate(W, epu, Epu),
@@ -256,6 +256,17 @@ test(a_field_player_about_to_enter_the_goal_area_is_held) :-
     % driving away from it (backwards, facing the goal) it goes on
     area_guarded_wheels(W, Epu, wheels(-1.0, -1.0), Away),
     assertion(Away == wheels(-1.0, -1.0)).
+
+test(a_field_player_beside_the_goal_area_steps_up_field) :-
+    % epu at the end wall beside the area, (-1.06, 0.33), facing it
+    % (-y) at 1 m/s: at 0.23 in 0.1 s, within 0.29; it makes for
+    % (-0.89, 0.33), away from the wall, not for its own place
+    guard_world([1-(-1.06)-0.33-(-pi/2), 3-0.5-0.0-0.0], W),
+    mate(W, epu, Epu),
+    area_guarded_wheels(W, Epu, wheels(1.0, 1.0), Wheels),
+    drive_to(W, Epu, point(-0.89, 0.33), [avoid(false)], Expected),
+    assertion(Wheels == Expected),
+    assertion(Wheels \== wheels(0.0, 0.0)).
 
 test(a_fourth_robot_is_held_out_of_the_penalty_area) :-
     % epu and kula in the penalty area with the keeper; meli at
