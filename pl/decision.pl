@@ -463,14 +463,16 @@ fallback_wheels(World, Dec, Commands) :-
 %   first):
 %
 %     - inside the area, with the keeper and the other field players
-%       inside already at the limit: it drives out, up field to just
-%       past area_margin_m/1 in front of the area;
-%     - outside it, but its centre or the point its velocity and its
-%       wheels' speed take it to in area_lookahead_s/1 within
+%       inside already at the limit: it drives out, up field past the
+%       area's front;
+%     - outside it, but its centre or the point the mean of its
+%       velocity and its wheels' speed takes it to in
+%       area_lookahead_s/1 within
 %       area_margin_m/1 of the area, with the keeper and the other
 %       field players that are there (inside, or within the margin now
 %       or by their velocity) at the limit: beside the area it drives
-%       out up field the same way, in front of it it brakes and holds.
+%       out up field the same way, in front of it it backs off a step up
+%       field (held just outside).
 %
 %   Robots about to enter count for each other, so two arriving in the
 %   same frame are both held; a robot inside keeps its place against
@@ -482,7 +484,8 @@ area_guarded_wheels(World, Robot, Wheels0, Wheels) :-
         area_rule(DepthKey, WidthKey, Max),
         area_box(DepthKey, WidthKey, Box),
         area_exit(World, Robot, Wheels0, Box, Max, Exit)
-    ->  drive_to(World, Robot, Exit, [avoid(false)], Wheels)
+    ->  area_exit_slow_radius_m(SR),
+        drive_to(World, Robot, Exit, [avoid(false), slow_radius(SR)], Wheels)
     ;   Wheels = Wheels0
     ).
 
@@ -498,8 +501,20 @@ area_rule(penalty_area_depth_m, penalty_area_width_m, 3).
 area_margin_m(0.04).
 
 %   How far ahead (s) a robot's velocity and wheels are followed to see
-%   whether it enters an area: six frames, at the wheels' limit 7 cm.
-area_lookahead_s(0.1).
+%   whether it enters an area: 15 frames, at the wheels' limit 30 cm.
+%   With 0.1 s a robot arriving at half speed and braking still rolled
+%   6 cm into the goal area (seed 105, frame log).
+area_lookahead_s(0.25).
+
+%   How far up field (m) past the widened area's front a robot is sent,
+%   or past its own place when it is in front of the area: its wheels
+%   reverse at once against the way it was going.
+area_exit_step_m(0.05).
+
+%   drive_to/5's slow radius (m) on the way out: the robot leaves at
+%   full speed; with drive_to/5's default (0.15 m) it left at a fifth of
+%   it and the speed it came in with carried it in (seed 103).
+area_exit_slow_radius_m(0.02).
 
 %   box(Front, HalfWidth): the area is the points with X =< Front and
 %   |Y| =< HalfWidth in the team frame (the goal box behind the line
@@ -528,8 +543,8 @@ area_exit(World, Robot, wheels(L, R), Box, Max, Exit) :-
         V is (L + R)/2,
         robot_vx(Robot, VX),
         robot_vy(Robot, VY),
-        PX is X + H*(VX + V*cos(Th)),
-        PY is Y + H*(VY + V*sin(Th)),
+        PX is X + H*(VX + V*cos(Th))/2,
+        PY is Y + H*(VY + V*sin(Th))/2,
         (   in_box(Box, M, X, Y)
         ->  true
         ;   in_box(Box, M, PX, PY)
@@ -569,18 +584,16 @@ in_box(box(Front, HalfWidth), Margin, X, Y) :-
     X =< Front + Margin,
     abs(Y) =< HalfWidth + Margin.
 
-%   Where a robot at (X, Y) leaves the area widened by Margin: straight
-%   up field, just past the area's front, when it stands no further up
-%   field than that (inside the area or beside it, at the end wall,
-%   where the opponents push it along the wall into the area: stepping
-%   away from the wall gets it out of their way); (X, Y) itself, to
-%   brake and hold, when it is in front of the area.
+%   Where a robot at (X, Y) leaves the area widened by Margin:
+%   straight up field, area_exit_step_m/1 past the area's front when it
+%   stands no further up field than that (inside the area or beside
+%   it, at the end wall, where the opponents push it along the wall
+%   into the area: stepping away from the wall gets it out of their
+%   way), that far up field from its place when it is in front of the
+%   area.
 exit_point(box(Front, _), Margin, X, Y, point(EX, Y)) :-
-    Out is Margin + 0.01,
-    (   X =< Front + Out
-    ->  EX is Front + Out + 0.01
-    ;   EX = X
-    ).
+    area_exit_step_m(Step),
+    EX is max(X, Front + Margin) + Step.
 
 %!  decision_frame(+Frame:dict, +Decision0, -Decision) is det.
 %

@@ -236,46 +236,51 @@ guard_world(Poses, W) :-
 
 test(a_field_player_in_the_goal_area_drives_out) :-
     % epu at (-1.0, 0.1) facing +x, its wheels backing it into the goal:
-    % out up field, 0.05 past the area's front plus 0.01:
-    % (-0.89, 0.1), straight ahead 0.11 m, within the 0.15 m
-    % slow radius: 1.2 * 0.11/0.15 = 0.88 m/s on both wheels
+    % out up field, a step of 0.05 past the front widened by 0.04:
+    % (-0.86, 0.1), straight ahead 0.14 m, beyond the 0.02 m slow
+    % radius: the wheels' limit, 1.2 m/s, on both
     guard_world([1-(-1.0)-0.1-0.0, 3-0.5-0.0-0.0], W),
     mate(W, epu, Epu),
     area_guarded_wheels(W, Epu, wheels(-0.5, -0.5), wheels(L, R)),
-    assertion(abs(L - 0.88) < 1.0e-6),
-    assertion(abs(R - 0.88) < 1.0e-6).
+    assertion(abs(L - 1.2) < 1.0e-6),
+    assertion(abs(R - 1.2) < 1.0e-6).
 
 test(a_field_player_about_to_enter_the_goal_area_is_held) :-
-    % epu at (-0.85, 0) facing the goal at 1 m/s: in 0.1 s at -0.95,
+    % epu at (-0.85, 0) facing the goal, wheels at 1 m/s: in 0.25 s at half
+    % that (at rest, speeding up) at -0.975,
     % inside the area widened by 0.04, the keeper already there; it
-    % stands outside the widened area: it brakes where it is
+    % is in front of the area: it backs off to (-0.8, 0), behind it,
+    % backwards at the wheels' limit
     guard_world([1-(-0.85)-0.0-pi, 3-0.5-0.0-0.0], W),
     mate(W, epu, Epu),
     area_guarded_wheels(W, Epu, wheels(1.0, 1.0), Wheels),
-    assertion(Wheels == wheels(0.0, 0.0)),
+    assertion(Wheels == wheels(-1.2, -1.2)),
     % driving away from it (backwards, facing the goal) it goes on
     area_guarded_wheels(W, Epu, wheels(-1.0, -1.0), Away),
     assertion(Away == wheels(-1.0, -1.0)).
 
 test(a_field_player_beside_the_goal_area_steps_up_field) :-
     % epu at the end wall beside the area, (-1.06, 0.33), facing it
-    % (-y) at 1 m/s: at 0.23 in 0.1 s, within 0.29; it makes for
-    % (-0.89, 0.33), away from the wall, not for its own place
+    % (-y), wheels at 1 m/s: at 0.205 in 0.25 s, within 0.29; it makes for
+    % (-0.86, 0.33), away from the wall, not for its own place
     guard_world([1-(-1.06)-0.33-(-pi/2), 3-0.5-0.0-0.0], W),
     mate(W, epu, Epu),
     area_guarded_wheels(W, Epu, wheels(1.0, 1.0), Wheels),
-    drive_to(W, Epu, point(-0.89, 0.33), [avoid(false)], Expected),
+    drive_to(W, Epu, point(-0.86, 0.33), [avoid(false), slow_radius(0.02)],
+             Expected),
     assertion(Wheels == Expected),
     assertion(Wheels \== wheels(0.0, 0.0)).
 
 test(a_fourth_robot_is_held_out_of_the_penalty_area) :-
     % epu and kula in the penalty area with the keeper; meli at
-    % (-0.65, 0) facing it at 1 m/s would be at -0.75 in 0.1 s: held
+    % (-0.65, 0) facing it, wheels at 1 m/s, would be at -0.775 in 0.25 s:
+    % held,
+    % backing off to (-0.6, 0) at the wheels' limit
     guard_world([1-(-0.85)-0.3-0.0, 2-(-0.85)-(-0.3)-0.0,
                  3-(-0.65)-0.0-pi], W),
     mate(W, meli, Meli),
     area_guarded_wheels(W, Meli, wheels(1.0, 1.0), Wheels),
-    assertion(Wheels == wheels(0.0, 0.0)),
+    assertion(Wheels == wheels(-1.2, -1.2)),
     % with kula up field, meli is the third: it goes in
     guard_world([1-(-0.85)-0.3-0.0, 2-(-0.5)-(-0.3)-0.0,
                  3-(-0.65)-0.0-pi], W2),
@@ -286,15 +291,16 @@ test(a_fourth_robot_is_held_out_of_the_penalty_area) :-
 test(two_robots_arriving_together_are_both_led_out) :-
     % epu in the penalty area; kula and meli at x = -0.73, 0.02 past
     % its edge (within the 0.04 margin), each counting the other: both
-    % make for (-0.69, their row), 0.04 m straight ahead: 1.2 * 0.04/0.15
+    % make for (-0.66, their row), 0.07 m straight ahead, beyond the
+    % slow radius: 1.2 m/s
     guard_world([1-(-0.85)-0.3-0.0, 2-(-0.73)-(-0.1)-0.0,
                  3-(-0.73)-0.1-0.0], W),
     forall(member(Name, [kula, meli]),
            (   mate(W, Name, Robot),
                area_guarded_wheels(W, Robot, wheels(-1.0, -1.0),
                                    wheels(L, R)),
-               assertion(abs(L - 0.32) < 1.0e-6),
-               assertion(abs(R - 0.32) < 1.0e-6)
+               assertion(abs(L - 1.2) < 1.0e-6),
+               assertion(abs(R - 1.2) < 1.0e-6)
            )).
 
 test(the_goalkeeper_and_a_team_that_does_not_deliberate_keep_their_wheels) :-
