@@ -636,9 +636,9 @@ push_cone(0.02, 0.025, 0.15, 0.6).
 %   in three frames), as long as that line is within 45 degrees of its
 %   heading. In the simulator a ball on the penalty mark, struck so
 %   from the kicker's place kick pose, crosses the goal line 16-17 cm
-%   off the goal's axis for an aim 2 cm inside the post, at 1.2 m/s;
-%   the push below (gain 8 towards a point 25 cm beyond the ball) sends
-%   it 4 cm off, at the goalkeeper.
+%   off the goal's axis for an aim 16 cm off, at 1.2 m/s; the push
+%   below (gain 8 towards a point 25 cm beyond the ball) sends it 4 cm
+%   off, at the goalkeeper.
 strike_reach_m(0.11).
 strike_face_m(0.03).
 strike_gain(30.0).
@@ -701,11 +701,14 @@ arrived_m(0.03).
 %   time over a typical pass of 30 cm at its speed off a push.
 pass_lead_s(0.3).
 
-%   The shot's aim points lie at 0 and +-40 % of the goal width from the
-%   goal's centre: 4 cm inside the posts of the 0.4 m goal, the ball's
-%   edge 2 cm inside them. A goal mouth with no opponent in front of it counts as
+%   The shot's aim points lie at 0 and +-42.5 % of the goal width from
+%   the goal's centre: 3 cm inside the posts of the 0.4 m goal, the
+%   ball's edge 1 cm inside them. From the penalty mark that is a
+%   24 degree turn of the strike; Rakiduam 2007's goalkeeper, which
+%   comes out at a ball in its penalty area, stopped most strikes of
+%   17-22 degrees (aims 12-16 cm off the axis). A goal mouth with no opponent in front of it counts as
 %   10 m clear, farther than any field's diagonal.
-aim_spread(0.4).
+aim_spread(0.425).
 %   An opponent stands in the way of a shot from where it is and from
 %   where it gets first: a differential-drive robot moves along its
 %   heading, forwards or backwards, and covers 10 cm that way in the

@@ -139,4 +139,49 @@ test(a_drive_for_no_robot, [error(type_error(robot, kula))]) :-
     world(robot(kula, 2, 0.0, 0.0, 0.0), ball(0.5, 0.5, 0.0, 0.0), [], W),
     drive_to(W, kula, point(0.0, 0.0), [], _).
 
+%   The penalty kick as the simulator places it (middle league): the
+%   ball on the mark 0.375 m before the goal line, the kicker 0.1 m
+%   behind it facing the goal, the keeper on its goal line, facing the
+%   field turned by KeeperTurn (rad; positive: counter-clockwise).
+penalty(T, KeeperTurn, W) :-
+    KTh is pi + KeeperTurn,
+    world(robot(kula, 4, 0.625, 0.0, 0.0), ball(0.725, 0.0, 0.0, 0.0),
+          [robot(opp(0), 0, 1.0625, 0.0, KTh, 0.0, 0.0, 0.0)], W0),
+    W = W0.put(t, T).
+
+forget_aim :-
+    retractall(actions:shot_aim(_, _)).
+
+%   The keeper turned clockwise drives off towards +y: the far corner
+%   is -y, 17 cm off the axis (aim spread 0.425 of the 0.4 m goal). Its
+%   forward point, 10 cm ahead, is 8.9 cm from the shot at +0.17 and
+%   10.7 cm from the one at -0.17.
+test(a_shot_aims_away_from_where_the_keeper_heads, [setup(forget_aim)]) :-
+    penalty(0.0, -0.1, W1),
+    shot_target(W1, kula, point(X1, Y1)),
+    assertion(X1 =:= 1.1),
+    assertion(abs(Y1 + 0.17) < 1.0e-9),
+    forget_aim,
+    penalty(0.0, 0.1, W2),
+    shot_target(W2, kula, point(_, Y2)),
+    assertion(abs(Y2 - 0.17) < 1.0e-9).
+
+%   The strike: the heading error to the line ball -> (1.1, -0.17) is
+%   atan2(-0.17, 0.375) = -0.4257 rad, the turn 30 x that = -12.77
+%   rad/s, 0.4151 m/s a wheel over the 6.5 cm track; the forward speed
+%   gets what the limit leaves: 0.7849 m/s. Wheels 1.2 and 0.3698.
+test(a_penalty_is_struck_turning_onto_the_far_corner, [setup(forget_aim)]) :-
+    penalty(0.0, -0.1, W),
+    execute_action(kick(kula, cell(24, 12), goal), W, wheels(L, R)),
+    assertion(abs(L - 1.2) < 1.0e-3),
+    assertion(abs(R - 0.3698) < 1.0e-3).
+
+%   Without a ball at its face (25 cm ahead) the kicker lines up
+%   behind the ball instead: no turn at the limit of the strike.
+test(no_strike_without_the_ball_at_the_face, [setup(forget_aim)]) :-
+    penalty(0.0, -0.1, W0),
+    W = W0.put(ball, ball(0.875, 0.0, 0.0, 0.0)),
+    execute_action(kick(kula, cell(24, 12), goal), W, wheels(L, R)),
+    assertion(abs(L - R) < 0.5).
+
 :- end_tests(actions).
