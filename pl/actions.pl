@@ -40,10 +40,17 @@ The navigation primitives:
 The planner's actions on the ball (grab, carry, kick, and a ball that
 comes to a player on a move or holding a cell) are executed with more
 care than the reactive behaviours, which keep the baseline's aim at
-where the ball will be after the trip (ball_lead/3): they go for the point where the robot meets the ball on its
-path (ball_intercept/3), so a ball rolling at the player is met, not
-backed away from; and a ball against a side wall, with no room behind
-it to push it at the goal, is pushed along the wall.
+where the ball will be after the trip (ball_lead/3): they go for the
+point where the robot meets the ball on its path (ball_intercept/3), so
+a ball rolling at the player is met, not backed away from; a ball
+against a side wall, with no room behind it to push it at the goal, is
+pushed along the wall; and a ball at the robot's face is struck: the
+robot turns its face onto the line from the ball to the target while it
+drives through, so the ball leaves on that line even when the robot
+stood off it (a penalty kick's kicker stands on the goal's axis). The
+target is the point of the goal mouth, 3 cm inside a post or its
+centre, farthest from every opponent where it stands and where its
+heading takes it first (shot_target/3).
 
 No input gives an arithmetic error: every division is by a constant or
 by a distance checked to be positive, and the speeds are scaled, never
