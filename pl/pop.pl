@@ -16,8 +16,10 @@
             op(1150, xfx, <<)
           ]).
 :- use_module(library(apply), [foldl/4, include/3, exclude/3, maplist/3]).
-:- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4, reverse/2]).
-:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, list_to_assoc/2]).
+:- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4,
+                               reverse/2, last/2]).
+:- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, list_to_assoc/2,
+                                assoc_to_values/2]).
 :- use_module(library(aggregate), [aggregate_all/3]).
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
 :- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
@@ -180,6 +182,19 @@ VHPOP, 2003, has them all):
   - `threat_order(lr)`: of several threats, the one with the fewest
     resolutions first (default `first`: the first found).
   - `search(greedy)`: greedy best-first, f = h (default `astar`).
+  - `search(forward)`: forward-chaining partial-order planning (after
+    Coles, Coles, Fox & Long's POPF, 2010): a search over states from
+    State, applying the reachable ground action instances, lazy greedy
+    best-first on hFF from the state with FF's helpful actions as
+    preferred operators (Richter & Helmert's boosted dual queue); the
+    plan it returns orders a step only after the steps it must follow
+    (the producers of its preconditions, the readers of what it
+    deletes), so it is a partial-order plan like the others' and
+    complete_plan/2 holds for it.  It ignores the other options but
+    depth, counts steps, not action costs, and applies only to a plan
+    without steps, links or constraints whose goals are ground fluents,
+    in a domain whose reachable instances and their effects are ground:
+    in a portfolio it is left out otherwise.
   - `tie_break(work)`: among plans of equal f, the one with the least
     work left first, its open conditions and threats counted (after
     VHPOP's ADDR_WORK); default `h`, the least h.
@@ -229,7 +244,7 @@ plan(Domain, State, Goals, Plan) :-
 %     - heuristic(+H): `add` (default), `addr` or `ff`;
 %     - flaw_order(+F): `lcfr` (default), `zlifo` or `lcfr_loc_conf`;
 %     - threat_order(+T): `first` (default) or `lr`;
-%     - search(+S): `astar` (default) or `greedy`;
+%     - search(+S): `astar` (default), `greedy` or `forward`;
 %     - tie_break(+T): `h` (default) or `work`;
 %     - prune_no_effect(+Bool): prune steps without effect (default
 %       false);
@@ -248,6 +263,8 @@ plan(Domain, State, Goals, Plan) :-
 %   domain_error(flaw_order, F), domain_error(threat_order, T),
 %   domain_error(search, S), domain_error(tie_break, T) or
 %   domain_error(non_empty_portfolio, []) for a bad strategy option;
+%   domain_error(forward_searchable_plan, Plan0) when every strategy is
+%   search(forward) and it does not apply to Plan0;
 %   type_error(boolean, B) for a bad prune_no_effect(B); type_error(number, W) for a weight that
 %   is no number; type_error(positive_integer, N) for a bad slice.
 %   @error domain_error(fluent, Goal) if a goal is no condition of Domain.
@@ -343,7 +360,11 @@ context_search(Ctx0, T0, Plan0, Options, Search) :-
     ->  domain_error(non_empty_portfolio, Strategies)
     ;   true
     ),
-    maplist(start_run(Ctx, Roots, Options), Strategies, Runs),
+    foldl(start_run(Ctx, Roots, Options), Strategies, Runs, []),
+    (   Runs == []
+    ->  domain_error(forward_searchable_plan, Plan0)
+    ;   true
+    ),
     (   Runs = [_]
     ->  Slice = inf
     ;   option(slice(Slice), Options, 2000),
@@ -424,7 +445,10 @@ turns(Runs0, Ctx, DB, Slice, Turn0, Limits, Outcome, Runs, Turn) :-
     ->  End = End0
     ;   End is min(E0 + 1, End0)
     ),
-    search(Heap0, Seq0, Ctx, Cfg, limits(DB, inf, End, GenEnd), Seen, Counts0, Out),
+    (   Seen = fseen(_, _, _)
+    ->  forward_search(Heap0, Seq0, Ctx, limits(DB, inf, End, GenEnd), Seen, Counts0, Out)
+    ;   search(Heap0, Seq0, Ctx, Cfg, limits(DB, inf, End, GenEnd), Seen, Counts0, Out)
+    ),
     (   Out = paused(Heap, Seq, Counts)
     ->  Run = run(Cfg, Heap, Seq, Seen, Counts),
         Counts = counts(_, G),
@@ -478,12 +502,18 @@ plan_estimate(Domain0, State, Plan, Heuristic, H) :-
 %
 %   The pop_search/5 options bin/cpop plan searches a PDDL task with
 %   when no strategy is given: a portfolio, and no step without effect.
-%   Chosen on the IPC problems of bench/ipc (bench/bench_pddl.py).
+%   Chosen on the IPC problems of bench/ipc (bench/bench_pddl.py):
+%   forward chaining first (it solves blocks, depot and gripper
+%   problems none of the plan-space strategies solves in 20,000
+%   expansions), then the plan-space strategies, which also complete
+%   plans that already have steps (the continuous agent's repairs),
+%   where forward chaining does not apply.
 
 pddl_search_options([portfolio(Portfolio), prune_no_effect(true)]) :-
     pddl_portfolio(Portfolio).
 
-pddl_portfolio([ [flaw_order(lcfr_loc_conf), threat_order(lr)],
+pddl_portfolio([ [search(forward)],
+                 [flaw_order(lcfr_loc_conf), threat_order(lr)],
                  [heuristic(addr), flaw_order(zlifo)],
                  []
                ]).
@@ -491,13 +521,24 @@ pddl_portfolio([ [flaw_order(lcfr_loc_conf), threat_order(lr)],
 %   run(Cfg, Heap, Seq, Seen, Counts): one strategy's search, its open
 %   list holding the roots.  Each strategy has its own set of plans
 %   seen: a plan one strategy has queued is not thereby done for another.
-start_run(Ctx, Roots, Options, Strategy, run(Cfg, Heap, Seq, Seen, counts(0, NRoots))) :-
+%   A forward run (search(forward)) keeps fseen(Task, Best) in the
+%   place of Seen (see "Forward chaining"); one whose task does not
+%   apply to the plan is left out.
+start_run(Ctx, Roots, Options, Strategy, Runs0, Runs) :-
     append(Strategy, Options, StrategyOptions),
     search_config(StrategyOptions, Cfg),
-    empty_heap(Heap0),
-    empty_nb_set(Seen),
-    foldl(push_node(Ctx, Cfg, Seen), Roots, Heap0-0, Heap-Seq),
-    length(Roots, NRoots).
+    (   cfg_search(Cfg, forward)
+    ->  (   forward_task(Ctx, Roots, Task)
+        ->  start_forward(Task, Heap, Seq, Seen),
+            Runs0 = [run(Cfg, Heap, Seq, Seen, counts(0, 1))|Runs]
+        ;   Runs0 = Runs
+        )
+    ;   empty_heap(Heap0),
+        empty_nb_set(Seen),
+        foldl(push_node(Ctx, Cfg, Seen), Roots, Heap0-0, Heap-Seq),
+        length(Roots, NRoots),
+        Runs0 = [run(Cfg, Heap, Seq, Seen, counts(0, NRoots))|Runs]
+    ).
 
 runs_counts(Runs, counts(E, G)) :-
     foldl([run(_, _, _, _, counts(E1, G1)), E0-G0, E2-G2]>>( E2 is E0 + E1,
@@ -524,7 +565,7 @@ search_config(Options, Cfg) :-
     option(threat_order(Threats), Options, first),
     one_of(Threats, [first, lr], threat_order),
     option(search(Search), Options, astar),
-    one_of(Search, [astar, greedy], search),
+    one_of(Search, [astar, greedy, forward], search),
     option(tie_break(Tie), Options, h),
     one_of(Tie, [h, work], tie_break),
     make_cfg([weight(W), heuristic(Heur), flaw_order(Flaw), threat_order(Threats),
@@ -1835,20 +1876,14 @@ plan_key(plan(As, ord(Succ, _), Ls, Agenda, DC), Key) :-
     variant_sha1(key(As, Succ, Ls, Agenda, DC), Key).
 
 search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
-    Limits = limits(DB, Deadline, MaxNodes, MaxGenerated),
+    Limits = limits(DB, _, _, _),
     Counts0 = counts(Expanded0, Generated0),
     (   heap_size(Heap0, 0)
-    ->  Outcome = none(exhausted, Counts0)
-    ;   MaxNodes \== inf,
-        Expanded0 >= MaxNodes
-    ->  Outcome = paused(Heap0, Seq0, Counts0)
-    ;   MaxGenerated \== inf,
-        Generated0 >= MaxGenerated
-    ->  Outcome = paused(Heap0, Seq0, Counts0)
-    ;   Deadline \== inf,
-        get_time(Now),
-        Now > Deadline
-    ->  Outcome = none(time_limit, Counts0)
+    ->  Empty = true
+    ;   Empty = false
+    ),
+    (   search_stops(Empty, Heap0, Seq0, Limits, Counts0, Outcome0)
+    ->  Outcome = Outcome0
     ;   get_from_heap(Heap0, _, Node, Heap1),
         Node = node(Plan, Threats0),
         live_threats(Plan, Ctx, Threats0, Threats),
@@ -1867,6 +1902,25 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
             search(Heap2, Seq, Ctx, Cfg, Limits, Seen,
                    counts(Expanded, Generated), Outcome)
         )
+    ).
+
+%   The search of a run stops here, with Outcome: its open list Open
+%   is empty (Empty is true), or a limit of Limits is reached.
+search_stops(Empty, Open, Seq, Limits, Counts, Outcome) :-
+    Limits = limits(_, Deadline, MaxNodes, MaxGenerated),
+    Counts = counts(Expanded, Generated),
+    (   Empty == true
+    ->  Outcome = none(exhausted, Counts)
+    ;   MaxNodes \== inf,
+        Expanded >= MaxNodes
+    ->  Outcome = paused(Open, Seq, Counts)
+    ;   MaxGenerated \== inf,
+        Generated >= MaxGenerated
+    ->  Outcome = paused(Open, Seq, Counts)
+    ;   Deadline \== inf,
+        get_time(Now),
+        Now > Deadline
+    ->  Outcome = none(time_limit, Counts)
     ).
 
 live_threats(Plan, Ctx, Threats0, Threats) :-
@@ -2535,3 +2589,502 @@ separate([Act1-Q|Pairs], Act, P, DC0, DC) :-
     ;   fail
     ),
     separate(Pairs, Act, P, DC1, DC).
+
+                 /*******************************
+                 *      FORWARD CHAINING        *
+                 *******************************/
+
+%   search(forward): forward-chaining partial-order planning after
+%   Coles, Coles, Fox & Long's POPF (ICAPS 2010).  The search runs over
+%   states, a state an integer with bit I set for atom I true, from the
+%   start state, applying the ground action instances of the relaxed
+%   pass (their every precondition, static relation and test decided
+%   once, when the task is compiled), greedy best-first on hFF from the
+%   state with FF's helpful actions (Hoffmann & Nebel 2001) first among
+%   equals.  The plan it returns is partially ordered: each step is
+%   ordered only after the steps it must follow (forward_plan/3), so any
+%   linearisation works, as for the other strategies.
+%
+%   ftask(Ops, Goal, S0, Atoms, Numbers, Goals): Ops is ops(Table,
+%   Triggers, Free, Counts, NAtoms, GoalIs), Table a term whose argument
+%   I is operator I, op(I, Action, Pre, Add, Del, Lists), the sets as
+%   integers over the atom numbers, Lists lists(PreIs, AddIs, DelIs) the
+%   same sets as lists; Triggers a term whose argument N+1 lists the
+%   operators with atom N among their preconditions, Free those with
+%   none, Counts a term whose argument I is the number of operator I's
+%   preconditions, NAtoms the number of atoms, GoalIs the goals';
+%   Goal the set of the goals, S0 the start state's; Atoms a term whose
+%   argument I+1 is atom I, Numbers an assoc from atom to number; Goals
+%   the goal atoms in agenda order.  A forward run keeps fseen(Task, Best) in
+%   the place of a set of plans seen, Best a trie from each state
+%   reached to the fewest steps it was reached in, so that a state met
+%   again by a shorter path is searched again: within the depth bound
+%   the search is complete, as every strategy is.
+%
+%   The task applies only when the plan to complete is empty (no steps,
+%   links or constraints), its goals ground fluents, the start state
+%   ground and every reachable action instance ground with ground
+%   effects; forward_task/3 fails otherwise.
+
+forward_task(Ctx, Roots, ftask(Ops, Goal, S0, Atoms, Numbers, Goals)) :-
+    Roots = [node(plan([], _, [], Agenda, []), [])],
+    maplist(ground_finish_fluent(Ctx), Agenda, Goals),
+    ctx_start(Ctx, Start),
+    assoc_to_values(Start, StateLists),
+    append(StateLists, State),
+    ground(State),
+    ctx_relaxed(Ctx, h(_, _, Actions, _)),
+    assoc_to_values(Actions, Runs),
+    findall(A, ( member(_-Instances, Runs),
+                 member(A, Instances)
+               ),
+            All),
+    ground(All),
+    maplist(instance_operators(Ctx), All, OpLists),
+    append(OpLists, Ops0),
+    findall(P, ( member(o(_, Ps, As, Ds), Ops0),
+                 ( member(P, Ps) ; member(P, As) ; member(P, Ds) )
+               ),
+            OpAtoms),
+    append([State, Goals, OpAtoms], AllAtoms),
+    sort(AllAtoms, Sorted),
+    atom_numbers(Sorted, 0, Pairs),
+    list_to_assoc(Pairs, Numbers),
+    Atoms =.. [atoms|Sorted],
+    length(Ops0, NOps),
+    numlist_from(1, NOps, Ids),
+    maplist(numbered_operator(Numbers), Ids, Ops0, OpList),
+    Table =.. [table|OpList],
+    length(Sorted, NAtoms),
+    operator_triggers(OpList, NAtoms, Triggers, Free),
+    maplist([op(_, _, _, _, _, lists(PIs, _, _)), C]>>length(PIs, C), OpList, Cs),
+    Counts =.. [counts|Cs],
+    atoms_set(Goals, Numbers, Goal, GoalIs),
+    Ops = ops(Table, Triggers, Free, Counts, NAtoms, GoalIs),
+    atoms_set(State, Numbers, S0, _).
+
+ground_finish_fluent(Ctx, goal(C, N), C) :-
+    N == finish,
+    ground(C),
+    classify(Ctx, C, fluent).
+
+%   o(Action, Pres, Adds, Dels) for each way to apply the ground Action:
+%   each preconditions/2 clause, each derived expansion, whose checks
+%   hold and whose fluents are ground.  Fails when one is not ground.
+instance_operators(Ctx, A, Ops) :-
+    ctx_domain(Ctx, Domain),
+    action_effects(Ctx, achieves, A, Adds0),
+    action_effects(Ctx, deletes, A, Dels0),
+    ground(Adds0-Dels0),
+    sort(Adds0, Adds),
+    sort(Dels0, Dels),
+    findall(Fs, ( Domain:preconditions(A, Ps),
+                  expand_conditions(Ctx, Ps, Fs, Ks),
+                  forall(member(K, Ks), exact_check(Ctx, K))
+                ),
+            Alternatives),
+    ground(Alternatives),
+    findall(o(A, Pres, Adds, Dels), ( member(Fs, Alternatives),
+                                      sort(Fs, Pres)
+                                    ),
+            Ops0),
+    sort(Ops0, Ops).
+
+exact_check(_, inequality-(X \= Y)) :-
+    X \= Y.
+exact_check(Ctx, static-C) :-
+    static_solutions(Ctx, C, Sols),
+    memberchk(C, Sols).
+exact_check(Ctx, test-C) :-
+    ctx_domain(Ctx, Domain),
+    \+ \+ call(Domain:C).
+
+atom_numbers([], _, []).
+atom_numbers([A|As], I, [A-I|Pairs]) :-
+    I1 is I + 1,
+    atom_numbers(As, I1, Pairs).
+
+numlist_from(I, N, Is) :-
+    (   I > N
+    ->  Is = []
+    ;   I1 is I + 1,
+        Is = [I|Is1],
+        numlist_from(I1, N, Is1)
+    ).
+
+numbered_operator(Numbers, Id, o(A, Ps, As, Ds),
+                  op(Id, A, Pre, Add, Del, lists(PIs, AIs, DIs))) :-
+    atoms_set(Ps, Numbers, Pre, PIs),
+    atoms_set(As, Numbers, Add, AIs),
+    atoms_set(Ds, Numbers, Del, DIs).
+
+%   Triggers: argument N+1 the operators (their numbers) with atom N
+%   among their preconditions.
+operator_triggers(OpList, NAtoms, Triggers, Free) :-
+    findall(N-Id, ( member(op(Id, _, _, _, _, lists(PIs, _, _)), OpList),
+                    member(N, PIs)
+                  ),
+            Pairs0),
+    keysort(Pairs0, Pairs),
+    group_pairs_by_key(Pairs, Groups),
+    Last is NAtoms - 1,
+    trigger_args(0, Last, Groups, Args),
+    Triggers =.. [triggers|Args],
+    findall(Id, member(op(Id, _, _, _, _, lists([], _, _)), OpList), Free).
+
+trigger_args(N, Last, Groups, Args) :-
+    (   N > Last
+    ->  Args = []
+    ;   (   Groups = [N-Ids|Groups1]
+        ->  Args = [Ids|Args1]
+        ;   Groups1 = Groups,
+            Args = [[]|Args1]
+        ),
+        N1 is N + 1,
+        trigger_args(N1, Last, Groups1, Args1)
+    ).
+
+atoms_set(Atoms, Numbers, Set, Is) :-
+    maplist(atom_number_in(Numbers), Atoms, Is),
+    foldl(add_bit, Is, 0, Set).
+
+atom_number_in(Numbers, A, I) :-
+    get_assoc(A, Numbers, I).
+
+add_bit(I, S0, S) :-
+    S is S0 \/ (1 << I).
+
+%   The root: the start state, reached in no steps.
+start_forward(Task, Queues, 1, fseen(Task, Best, Closed)) :-
+    Task = ftask(_, _, S0, _, _, _),
+    trie_new(Best),
+    trie_new(Closed),
+    trie_insert(Best, S0, 0),
+    empty_heap(Pref),
+    empty_heap(All0),
+    add_to_heap(All0, 0, fnode(S0, 0, []), All),
+    Queues = queues(All, Pref, 0, inf).
+
+%   Lazy greedy best-first search with preferred operators, as Fast
+%   Downward's (Richter & Helmert, ICAPS 2009): a state is evaluated
+%   when it leaves an open list; its children join the list of all
+%   children and, when they come by a helpful action (one adding a goal
+%   of the first layer of the state's relaxed plan), the list of
+%   preferred ones too, each under its parent's hFF, the newest first
+%   among equals.  The lists take turns, except that after a state with
+%   a lower hFF than any before, the preferred list is taken the next
+%   boost_expansions/1 times.  Queues is queues(All, Preferred, Boost,
+%   BestH).  A child reached before in as few steps is not queued
+%   again, a state expanded before in as few steps is not expanded
+%   again, and one the relaxation cannot take to the goals is dropped
+%   (it counts as expanded).
+boost_expansions(1000).
+
+forward_search(Queues0, Seq0, Ctx, Limits, Seen, Counts0, Outcome) :-
+    Limits = limits(DB, _, _, _),
+    Counts0 = counts(Expanded0, Generated0),
+    Seen = fseen(Task, Best, Closed),
+    Queues0 = queues(All0, Pref0, _, _),
+    (   heap_size(All0, 0),
+        heap_size(Pref0, 0)
+    ->  Empty = true
+    ;   Empty = false
+    ),
+    (   search_stops(Empty, Queues0, Seq0, Limits, Counts0, Outcome0)
+    ->  Outcome = Outcome0
+    ;   take_forward(Queues0, fnode(S, G, Path), Queues1),
+        (   trie_lookup(Closed, S, GClosed)
+        ->  G < GClosed,
+            trie_update(Closed, S, G)
+        ;   trie_insert(Closed, S, G)
+        )
+    ->  Expanded is Expanded0 + 1,
+        Task = ftask(Ops, Goal, _, _, _, _),
+        (   Goal /\ S =:= Goal
+        ->  reverse(Path, Sequence),
+            forward_plan(Ctx, Task, Sequence, Plan),
+            Outcome = found(Plan, counts(Expanded, Generated0))
+        ;   G1 is G + 1,
+            G1 =< DB,
+            relaxed_plan(Ops, Goal, S, H, Layer1, Applicable)
+        ->  boost_on_progress(H, Queues1, Queues2),
+            foldl(push_forward(S, G1, Path, H, Layer1, Best), Applicable,
+                  Queues2-Seq0-Generated0, Queues-Seq-Generated),
+            forward_search(Queues, Seq, Ctx, Limits, Seen,
+                           counts(Expanded, Generated), Outcome)
+        ;   forward_search(Queues1, Seq0, Ctx, Limits, Seen,
+                           counts(Expanded, Generated0), Outcome)
+        )
+    ;   % expanded before in as few steps
+        take_forward(Queues0, _, Queues1),
+        forward_search(Queues1, Seq0, Ctx, Limits, Seen, Counts0, Outcome)
+    ).
+
+%   The next node: from the preferred list while boosted, else from the
+%   list whose turn it is (the other one when that is empty).
+take_forward(queues(All0, Pref0, Boost0, BestH), Node, Queues) :-
+    (   Boost0 > 0,
+        get_from_heap(Pref0, _, Node0, Pref)
+    ->  Boost is Boost0 - 1,
+        Node = Node0,
+        Queues = queues(All0, Pref, Boost, BestH)
+    ;   Boost0 =:= 0,
+        get_from_heap(All0, _, Node0, All)
+    ->  Node = Node0,
+        Queues = queues(All, Pref0, -1, BestH)
+    ;   get_from_heap(Pref0, _, Node0, Pref)
+    ->  Node = Node0,
+        Queues = queues(All0, Pref, 0, BestH)
+    ;   get_from_heap(All0, _, Node, All),
+        Queues = queues(All, Pref0, 0, BestH)
+    ).
+
+boost_on_progress(H, queues(All, Pref, Boost0, BestH0), queues(All, Pref, Boost, BestH)) :-
+    (   BestH0 == inf
+    ->  BestH = H,
+        Boost = Boost0
+    ;   H < BestH0
+    ->  BestH = H,
+        boost_expansions(B),
+        Boost is max(Boost0, 0) + B
+    ;   BestH = BestH0,
+        Boost = Boost0
+    ).
+
+push_forward(S, G, Path, H, Layer1, Best, Op, Queues0-Seq0-N0, Queues-Seq-N) :-
+    Op = op(_, _, _, Add, Del, _),
+    S1 is (S /\ \ Del) \/ Add,
+    (   S1 =\= S,
+        (   trie_lookup(Best, S1, G0)
+        ->  G < G0,
+            trie_update(Best, S1, G)
+        ;   trie_insert(Best, S1, G)
+        )
+    ->  Seq is Seq0 + 1,
+        N is N0 + 1,
+        Key = H-Seq,
+        Queues0 = queues(All0, Pref0, Boost, BestH),
+        Node = fnode(S1, G, [Op|Path]),
+        add_to_heap(All0, Key, Node, All),
+        (   Add /\ Layer1 =\= 0
+        ->  add_to_heap(Pref0, Key, Node, Pref)
+        ;   Pref = Pref0
+        ),
+        Queues = queues(All, Pref, Boost, BestH)
+    ;   Queues = Queues0,
+        Seq = Seq0,
+        N = N0
+    ).
+
+%   relaxed_plan(+Ops, +Goal, +S, -H, -Layer1, -Applicable) is semidet.
+%
+%   H is the number of actions of FF's relaxed plan from state S to the
+%   goal set Goal, Layer1 the set of its goals of the first layer (what
+%   the actions applicable in S should add: the helpful actions add one
+%   of them), Applicable the operators applicable in S.  Fails when the
+%   relaxation does not reach Goal.
+%
+%   The relaxed planning graph is built by counting (as FF does): each
+%   operator's count of preconditions not yet reached goes down as they
+%   are reached, and the operator is applied, once, in the layer where
+%   it reaches 0.  Per call, the terms Level and Achiever (one argument
+%   per atom, unbound until the atom is reached: its first layer and
+%   the operator that first reached it) and a copy of Counts; the
+%   relaxed plan takes, from each goal down, each atom's first
+%   achiever, every operator once.
+
+relaxed_plan(Ops, Goal, S, H, Layer1, Applicable) :-
+    Ops = ops(Table, Triggers, Free, Counts0, NAtoms, GoalIs),
+    duplicate_term(Counts0, Counts),
+    functor(Level, level, NAtoms),
+    functor(Achiever, achiever, NAtoms),
+    set_atoms(S, Level, StateIs),
+    Missing is popcount(Goal /\ \ S),
+    Graph = graph(Table, Triggers, Counts, Level, Achiever, Goal),
+    fire_operators(Free, Graph, 0, [], Next0, Missing, Missing1, [], Applicable0),
+    reach_layer(StateIs, Graph, 0, Next0, Next, Missing1, Missing2, Applicable0, Applicable),
+    relaxed_layers(Next, Graph, 1, Missing2),
+    functor(Marks, marks, NAtoms),
+    functor(Table, _, NOps),
+    functor(Used, used, NOps),
+    foldl(relaxed_support(Table, Level, Achiever, Marks, Used), GoalIs, 0-0, H-Layer1).
+
+set_atoms(S, Level, Is) :-
+    (   S =:= 0
+    ->  Is = []
+    ;   N is lsb(S),
+        S1 is S /\ \ (1 << N),
+        N1 is N + 1,
+        arg(N1, Level, 0),
+        Is = [N|Is1],
+        set_atoms(S1, Level, Is1)
+    ).
+
+relaxed_layers(Current, Graph, L, Missing0) :-
+    (   Missing0 =:= 0
+    ->  true
+    ;   Current \== [],
+        reach_layer(Current, Graph, L, [], Next, Missing0, Missing, [], _),
+        L1 is L + 1,
+        relaxed_layers(Next, Graph, L1, Missing)
+    ).
+
+%   The atoms Current of layer L wake the operators they complete.
+reach_layer([], _, _, Next, Next, Missing, Missing, Ap, Ap).
+reach_layer([N|Ns], Graph, L, Next0, Next, Missing0, Missing, Ap0, Ap) :-
+    Graph = graph(_, Triggers, Counts, _, _, _),
+    N1 is N + 1,
+    arg(N1, Triggers, Ids),
+    complete_operators(Ids, Counts, Graph, L, Next0, Next1, Missing0, Missing1, Ap0, Ap1),
+    reach_layer(Ns, Graph, L, Next1, Next, Missing1, Missing, Ap1, Ap).
+
+complete_operators([], _, _, _, Next, Next, Missing, Missing, Ap, Ap).
+complete_operators([Id|Ids], Counts, Graph, L, Next0, Next, Missing0, Missing, Ap0, Ap) :-
+    arg(Id, Counts, C0),
+    C is C0 - 1,
+    setarg(Id, Counts, C),
+    (   C =:= 0
+    ->  fire_operators([Id], Graph, L, Next0, Next1, Missing0, Missing1, Ap0, Ap1)
+    ;   Next1 = Next0,
+        Missing1 = Missing0,
+        Ap1 = Ap0
+    ),
+    complete_operators(Ids, Counts, Graph, L, Next1, Next, Missing1, Missing, Ap1, Ap).
+
+%   Apply the operators Ids in layer L: their adds not reached yet are
+%   reached in layer L+1, with them as achievers.
+fire_operators([], _, _, Next, Next, Missing, Missing, Ap, Ap).
+fire_operators([Id|Ids], Graph, L, Next0, Next, Missing0, Missing, Ap0, Ap) :-
+    Graph = graph(Table, _, _, Level, Achiever, Goal),
+    arg(Id, Table, Op),
+    Op = op(_, _, _, _, _, lists(_, AIs, _)),
+    L1 is L + 1,
+    reach_adds(AIs, Id, L1, Level, Achiever, Goal, Next0, Next1, Missing0, Missing1),
+    fire_operators(Ids, Graph, L, Next1, Next, Missing1, Missing, [Op|Ap0], Ap).
+
+reach_adds([], _, _, _, _, _, Next, Next, Missing, Missing).
+reach_adds([N|Ns], Id, L, Level, Achiever, Goal, Next0, Next, Missing0, Missing) :-
+    N1 is N + 1,
+    arg(N1, Level, V),
+    (   var(V)
+    ->  V = L,
+        arg(N1, Achiever, Id),
+        Next1 = [N|Next0],
+        (   getbit(Goal, N) =:= 1
+        ->  Missing1 is Missing0 - 1
+        ;   Missing1 = Missing0
+        )
+    ;   Next1 = Next0,
+        Missing1 = Missing0
+    ),
+    reach_adds(Ns, Id, L, Level, Achiever, Goal, Next1, Next, Missing1, Missing).
+
+%   Atom N of the relaxed plan: nothing when it holds in the state or
+%   was met before; else its achiever, counted once, and the achiever's
+%   preconditions.  H-Layer1 as relaxed_plan/6's.
+relaxed_support(Table, Level, Achiever, Marks, Used, N, H0-L0, H-L) :-
+    N1 is N + 1,
+    arg(N1, Level, V),
+    arg(N1, Marks, M),
+    (   ( V =:= 0 ; nonvar(M) )
+    ->  H = H0,
+        L = L0
+    ;   M = marked,
+        (   V =:= 1
+        ->  L1 is L0 \/ (1 << N)
+        ;   L1 = L0
+        ),
+        arg(N1, Achiever, Id),
+        arg(Id, Used, U),
+        (   nonvar(U)
+        ->  H = H0,
+            L = L1
+        ;   U = used,
+            H1 is H0 + 1,
+            arg(Id, Table, op(_, _, _, _, _, lists(PIs, _, _))),
+            foldl(relaxed_support(Table, Level, Achiever, Marks, Used), PIs, H1-L1, H-L)
+        )
+    ).
+
+%   forward_plan(+Ctx, +Task, +Sequence, -Plan) is det.
+%
+%   Plan is the partial-order plan of the operators Sequence, applied in
+%   order from the start state: each step K is linked to the step that
+%   last added each of its preconditions (or start), and ordered after
+%   it; after the last adder and the readers of an atom it deletes that
+%   holds, after the deleters of one it deletes that does not, and
+%   after the deleters of an atom it adds that does not hold.  No step
+%   can then come between a link's ends and delete its atom, as POPF's
+%   orderings ensure, while steps that do not interact stay unordered.
+
+forward_plan(Ctx, ftask(_, _, _, Atoms, Numbers, Goals), Sequence, plan(As, Os, Ls, [], [])) :-
+    ctx_start(Ctx, Start),
+    assoc_to_values(Start, StateLists),
+    append(StateLists, State),
+    empty_assoc(Info0),
+    foldl(start_holds(Numbers), State, Info0, Info1),
+    foldl(forward_step(Atoms), Sequence, s(1, Info1, [], [], []), s(_, Info, As, Ls1, Pairs1)),
+    foldl(finish_link(Numbers, Info), Goals, Ls1, Ls),
+    orderings_in(As, [], Ord0),
+    foldl(add_ordering, Pairs1, Ord0, Ord),
+    orderings_out(Ord, Os).
+
+start_holds(Numbers, A, I0, I) :-
+    get_assoc(A, Numbers, N),
+    put_assoc(N, I0, f(start, [], [], true), I).
+
+finish_link(Numbers, Info, G, Ls, [cl(From, G, finish)|Ls]) :-
+    get_assoc(G, Numbers, N),
+    get_assoc(N, Info, f(From, _, _, true)).
+
+add_ordering(X < Y, Ord0, Ord) :-
+    add_order(X, Y, Ord0, Ord).
+
+forward_step(Atoms, op(_, A, _, _, _, lists(PIs, AIs, DIs)), s(K, I0, As, Ls0, Os0),
+             s(K1, I, [act(K, A)|As], Ls, Os)) :-
+    K1 is K + 1,
+    foldl(read_atom(Atoms, K), PIs, I0-(Ls0-Os0), I1-(Ls-Os1)),
+    foldl(delete_atom(K), DIs, I1-Os1, I2-Os2),
+    foldl(add_atom(K), AIs, I2-Os2, I-Os).
+
+read_atom(Atoms, K, N, I0-(Ls0-Os0), I-([cl(From, P, K)|Ls0]-Os)) :-
+    get_assoc(N, I0, f(From, Readers, Deleters, true)),
+    N1 is N + 1,
+    arg(N1, Atoms, P),
+    after([From], K, Os0, Os),
+    put_assoc(N, I0, f(From, [K|Readers], Deleters, true), I).
+
+delete_atom(K, N, I0-Os0, I-Os) :-
+    (   get_assoc(N, I0, f(From, Readers, Deleters, True))
+    ->  true
+    ;   From = none, Readers = [], Deleters = [], True = false
+    ),
+    (   True == true
+    ->  after([From|Readers], K, Os0, Os),
+        put_assoc(N, I0, f(none, [], [K], false), I)
+    ;   after(Deleters, K, Os0, Os),
+        put_assoc(N, I0, f(none, [], [K|Deleters], false), I)
+    ).
+
+add_atom(K, N, I0-Os0, I-Os) :-
+    (   get_assoc(N, I0, f(_, _, Deleters, True))
+    ->  true
+    ;   Deleters = [], True = false
+    ),
+    (   True == true
+    ->  I = I0,
+        Os = Os0
+    ;   after(Deleters, K, Os0, Os),
+        put_assoc(N, I0, f(K, [], [], true), I)
+    ).
+
+%   Orderings X < K for the steps X among Steps (start, K itself and
+%   none need none).
+after([], _, Os, Os).
+after([X|Xs], K, Os0, Os) :-
+    (   integer(X),
+        X \== K
+    ->  Os1 = [X < K|Os0]
+    ;   Os1 = Os0
+    ),
+    after(Xs, K, Os1, Os).

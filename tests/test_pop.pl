@@ -622,6 +622,54 @@ test(error_estimate_heuristic, error(domain_error(heuristic, hmax))) :-
 
 :- end_tests(pop_flaws).
 
+:- begin_tests(pop_forward).
+
+test(forward_plan_orders_only_what_interacts, Os == [1 < 2, 1 < 3]) :-
+    % move(a, b) first; the two drops each need at(b) from it and
+    % nothing else of each other, so they stay unordered
+    rooms_state(S),
+    plan(pop_rooms, S, [done(1), done(2)], P, [search(forward)]),
+    assertion(solves(pop_rooms, S, [done(1), done(2)], P)),
+    assertion(complete_plan(pop_rooms, P)),
+    P = plan(As, Os, Ls, Agenda, DC),
+    assertion(Agenda-DC == []-[]),
+    msort(As, Sorted),
+    assertion(Sorted = [act(1, move(a, b)), act(_, drop(_)), act(_, drop(_))]),
+    assertion(memberchk(cl(1, at(b), 2), Ls)),
+    assertion(memberchk(cl(1, at(b), 3), Ls)).
+
+test(forward_plan_reader_before_deleter, P == plan([act(2, kill_r), act(1, use_r)], [1 < 2],
+                                                 [cl(2, g2, finish), cl(1, g1, finish),
+                                                  cl(start, r, 1)],
+                                                 [], [])) :-
+    % use_r reads the r that kill_r deletes: use_r must come first
+    plan(pop_promote, [r], [g1, g2], P, [search(forward)]).
+
+test(forward_sussman_anomaly, Len == 3) :-
+    sussman_state(S),
+    Goals = [on(a, b), on(b, c)],
+    plan(blocks, S, Goals, P, [search(forward)]),
+    assertion(solves(blocks, S, Goals, P)),
+    assertion(complete_plan(blocks, P)),
+    plan_steps(P, Steps),
+    length(Steps, Len).
+
+test(forward_left_out_of_a_portfolio_for_a_plan_with_steps,
+     Steps == [drop(1), drop(2), move(a, b)]) :-
+    rooms_state(S),
+    rooms_plan(P0),
+    pop_search(pop_rooms, S, P0, plan(P, _), [portfolio([[search(forward)], []])]),
+    plan_steps(P, Steps0),
+    msort(Steps0, Steps).
+
+test(error_forward_alone_for_a_plan_with_steps,
+     error(domain_error(forward_searchable_plan, _))) :-
+    rooms_state(S),
+    rooms_plan(P0),
+    pop_search(pop_rooms, S, P0, _, [search(forward)]).
+
+:- end_tests(pop_forward).
+
 %   Domains that change while the process runs: pop.pl keeps what it
 %   reads from a domain between calls (per thread) and must see every
 %   change.

@@ -1,12 +1,13 @@
 """pop.pl's search strategies on PDDL tasks, through `bin/cpop plan`
 (--weight, --heuristic, --flaw-order) and through pop_search/5 itself for
 the strategies bin/cpop has no flag for (LCFR-Loc-Conf, least-resolutions
-threats, hFF, greedy search, the work tie-break, no-effect pruning).
+threats, hFF, greedy search, the work tie-break, no-effect pruning,
+forward chaining).
 
 Every plan a strategy finds is checked by unified-planning's validator
 (tests/pddl/uptools.py).  The PDDL default (no strategy option) is
-pop:pddl_search_options/1, a portfolio whose first strategy is
-LCFR-Loc-Conf; the plans show which strategy found them.  Bad values exit
+pop:pddl_search_options/1, a portfolio whose first strategy is forward
+chaining; the plans show which strategy found them.  Bad values exit
 with status 2 and a message naming the option, never a stack trace.
 """
 
@@ -66,6 +67,7 @@ POP_STRATEGIES = [
     "[heuristic(ff)]",
     "[heuristic(ff), search(greedy), tie_break(work)]",
     "[heuristic(ff), flaw_order(lcfr_loc_conf), prune_no_effect(true)]",
+    "[search(forward)]",
 ]
 
 
@@ -90,15 +92,27 @@ def test_lcfr_loc_conf_finds_the_shortest_gripper_plan() -> None:
 
 
 def test_pddl_default_is_the_portfolio() -> None:
-    # gripper p02: the portfolio's first strategy, LCFR-Loc-Conf with the
-    # least-resolutions threat first, finds its plan first, so bin/cpop
-    # plan without a strategy prints it
+    # gripper p02: the portfolio's first strategy, forward chaining,
+    # finds its plan in its first turn, so bin/cpop plan without a
+    # strategy prints it
     domain, problem = task_files("gripper", "p02")
     default = uptools.cpop_plan(domain, problem)
     assert default.status == 0, default.stderr
-    first = pop_plan(domain, problem, "[flaw_order(lcfr_loc_conf), threat_order(lr)]")
+    first = pop_plan(domain, problem, "[search(forward)]")
     assert default.steps == first
     assert uptools.validate(domain, problem, "\n".join(default.steps))[0]
+
+
+def test_forward_solves_what_plan_space_does_not() -> None:
+    # blocks task05 of bench/ipc (5 blocks, a tower of three to rebuild
+    # into one of five): none of the plan-space strategies finds a plan in
+    # 20,000 expansions (bench/results/planner-2.md); forward chaining
+    # does, within pop_plan's budget
+    domain = uptools.REPO / "bench" / "ipc" / "blocks" / "domain.pddl"
+    problem = domain.with_name("task05.pddl")
+    steps = pop_plan(domain, problem, "[search(forward)]")
+    valid, reason = uptools.validate(domain, problem, "\n".join(steps))
+    assert valid, f"{reason}\n" + "\n".join(steps)
 
 
 def test_prolog_domain_takes_a_strategy() -> None:
