@@ -194,7 +194,10 @@ VHPOP, 2003, has them all):
     depth, counts steps, not action costs, and applies only to a plan
     without steps, links or constraints whose goals are ground fluents,
     in a domain whose reachable instances and their effects are ground:
-    in a portfolio it is left out otherwise.
+    in a portfolio it is left out otherwise.  It searches a state once,
+    so when the depth bound has cut a path, running out of states
+    proves nothing: in a portfolio the other strategies go on; alone,
+    it ends as `exhausted`.
   - `tie_break(work)`: among plans of equal f, the one with the least
     work left first, its open conditions and threats counted (after
     VHPOP's ADDR_WORK); default `h`, the least h.
@@ -204,7 +207,8 @@ VHPOP, 2003, has them all):
     plan; no plan needs one.  For the whole call, every strategy.
   - `portfolio([Strategy, ...])`: several strategies (each a list of the
     options above, on top of the others) take turns, each until it has
-    generated `slice(N)` more plans (default 2000), resumed where it
+    generated `slice(N)` more plans (default 2000; a strategy's own
+    slice(N) gives its turns another length), resumed where it
     stopped, the node budget shared; the first
     plan found wins and one strategy exhausting its space (each is
     complete within DB) proves there is none.  pddl_search_options/1
@@ -250,9 +254,10 @@ plan(Domain, State, Goals, Plan) :-
 %       false);
 %     - portfolio(+Strategies): a non-empty list of option lists
 %       (weight, heuristic, flaw_order, threat_order, search,
-%       tie_break) searched in turns;
+%       tie_break, slice) searched in turns;
 %     - slice(+N): a turn of the portfolio lasts until its strategy
-%       has generated N more partial plans (default 2000).
+%       has generated N more partial plans (default 2000); given in a
+%       strategy of the portfolio, the length of that strategy's turns.
 %
 %   See "Search" in the module header.
 %
@@ -426,12 +431,28 @@ pop_search_resume(Search0, budget(MaxNodes, TimeLimit), Result, Search) :-
 %   search/8 call runs until one of those; with one, it expands one plan
 %   and the clock is read.
 turns(Runs0, Ctx, DB, Slice, Turn0, Limits, Outcome, Runs, Turn) :-
+    Runs0 = [Run0|Rest],
+    Run0 = run(_, Heap0, _, _, _),
+    (   Heap0 == done
+    ->  % a forward run that ran out of states without a proof
+        (   forall(member(run(_, H, _, _, _), Rest), H == done)
+        ->  Outcome = none(exhausted),
+            Runs = Runs0,
+            Turn = Turn0
+        ;   append(Rest, [Run0], Runs1),
+            turns(Runs1, Ctx, DB, Slice, turn(none), Limits, Outcome, Runs, Turn)
+        )
+    ;   run_turn(Runs0, Ctx, DB, Slice, Turn0, Limits, Outcome, Runs, Turn)
+    ).
+
+run_turn(Runs0, Ctx, DB, Slice, Turn0, Limits, Outcome, Runs, Turn) :-
     Runs0 = [run(Cfg, Heap0, Seq0, Seen, Counts0)|Rest],
     Counts0 = counts(E0, G0),
     (   Turn0 = turn(none)
     ->  (   Slice == inf
         ->  GenEnd = inf
-        ;   GenEnd is G0 + Slice
+        ;   cfg_slice(Cfg, RunSlice),
+            GenEnd is G0 + RunSlice
         )
     ;   Turn0 = turn(GenEnd)
     ),
@@ -505,14 +526,16 @@ plan_estimate(Domain0, State, Plan, Heuristic, H) :-
 %   Chosen on the IPC problems of bench/ipc (bench/bench_pddl.py):
 %   forward chaining first (it solves blocks, depot and gripper
 %   problems none of the plan-space strategies solves in 20,000
-%   expansions), then the plan-space strategies, which also complete
+%   expansions), with turns of 20,000 plans generated (one of its
+%   plans costs a tenth of a plan-space one: depot 05 takes it 45,000
+%   in 10 CPU s), then the plan-space strategies, which also complete
 %   plans that already have steps (the continuous agent's repairs),
 %   where forward chaining does not apply.
 
 pddl_search_options([portfolio(Portfolio), prune_no_effect(true)]) :-
     pddl_portfolio(Portfolio).
 
-pddl_portfolio([ [search(forward)],
+pddl_portfolio([ [search(forward), slice(20000)],
                  [flaw_order(lcfr_loc_conf), threat_order(lr)],
                  [heuristic(addr), flaw_order(zlifo)],
                  []
@@ -548,8 +571,9 @@ runs_counts(Runs, counts(E, G)) :-
 
 %   A strategy, from the options, checked: a record (cfg_weight/2 and
 %   friends) of the options weight, heuristic, flaw_order,
-%   threat_order, search and tie_break.
-:- record cfg(weight, heuristic, flaw_order, threat_order, search, tie_break).
+%   threat_order, search, tie_break and slice (the length of its turns
+%   in a portfolio).
+:- record cfg(weight, heuristic, flaw_order, threat_order, search, tie_break, slice).
 
 search_config(Options, Cfg) :-
     option(weight(W), Options, 1),
@@ -568,8 +592,10 @@ search_config(Options, Cfg) :-
     one_of(Search, [astar, greedy, forward], search),
     option(tie_break(Tie), Options, h),
     one_of(Tie, [h, work], tie_break),
+    option(slice(Slice), Options, 2000),
+    must_be(positive_integer, Slice),
     make_cfg([weight(W), heuristic(Heur), flaw_order(Flaw), threat_order(Threats),
-              search(Search), tie_break(Tie)], Cfg).
+              search(Search), tie_break(Tie), slice(Slice)], Cfg).
 
 one_of(X, Xs, What) :-
     (   memberchk(X, Xs)
@@ -2531,15 +2557,36 @@ new_threats(Ctx, link(L), Plan, Threats) :-
     findall(T, link_threat(Ctx, Plan, L, T), Threats).
 new_threats(Ctx, step(K, L), Plan, Threats) :-
     findall(T, link_threat(Ctx, Plan, L, T), Threats1),
-    Plan = plan(_, _, Ls, _, _),
-    Plan = plan(As, Os, _, _, _),
+    Plan = plan(As, Os, Ls, _, _),
     memberchk_step(K, As, Act),
-    findall(threat(K, L1), ( ctx_deletes(Ctx, true),
-                             member(L1, Ls),
-                             threatens(Ctx, Os, K, Act, L1)
-                           ),
-            Threats2),
+    (   ctx_deletes(Ctx, false)
+    ->  Threats2 = []
+    ;   ground(Act)
+    ->  % the new step's deletes, looked up once for all the links
+        action_effects(Ctx, deletes, Act, Dels),
+        step_threats(Ls, Dels, K, Os, Threats2)
+    ;   findall(threat(K, L1), ( member(L1, Ls),
+                                 threatens(Ctx, Os, K, Act, L1)
+                               ),
+                Threats2)
+    ),
     append(Threats1, Threats2, Threats).
+
+%   threat(K, Link) for each link of Ls, in order, whose fluent unifies
+%   with one of Dels, the deletes of step K, and that K may come
+%   between: what threatens/5 finds.
+step_threats([], _, _, _, []).
+step_threats([L|Ls], Dels, K, Os, Threats) :-
+    L = cl(A, P, B),
+    (   Dels \== [],
+        \+ \+ ( member(E, Dels),
+                 E = P
+               ),
+        possibly_between(K, A, B, Os)
+    ->  Threats = [threat(K, L)|Threats1]
+    ;   Threats = Threats1
+    ),
+    step_threats(Ls, Dels, K, Os, Threats1).
 
 link_threat(Ctx, plan(As, Os, _, _, _), L, threat(S, L)) :-
     ctx_deletes(Ctx, true),
@@ -2755,91 +2802,99 @@ add_bit(I, S0, S) :-
     S is S0 \/ (1 << I).
 
 %   The root: the start state, reached in no steps.
-start_forward(Task, Queues, 1, fseen(Task, Best, Closed)) :-
+start_forward(Task, Queues, 1, fseen(Task, Reached, Closed)) :-
     Task = ftask(_, _, S0, _, _, _),
-    trie_new(Best),
+    trie_new(Reached),
     trie_new(Closed),
-    trie_insert(Best, S0, 0),
+    trie_insert(Reached, S0),
     empty_heap(Pref),
     empty_heap(All0),
     add_to_heap(All0, 0, fnode(S0, 0, []), All),
-    Queues = queues(All, Pref, 0, inf).
+    Queues = queues(All, Pref, 0, inf, false).
 
 %   Lazy greedy best-first search with preferred operators, as Fast
 %   Downward's (Richter & Helmert, ICAPS 2009): a state is evaluated
 %   when it leaves an open list; its children join the list of all
 %   children and, when they come by a helpful action (one adding a goal
 %   of the first layer of the state's relaxed plan), the list of
-%   preferred ones too, each under its parent's hFF, the newest first
+%   preferred ones too, each under its parent's hFF, the oldest first
 %   among equals.  The lists take turns, except that after a state with
 %   a lower hFF than any before, the preferred list is taken the next
 %   boost_expansions/1 times.  Queues is queues(All, Preferred, Boost,
-%   BestH).  A child reached before in as few steps is not queued
-%   again, a state expanded before in as few steps is not expanded
-%   again, and one the relaxation cannot take to the goals is dropped
-%   (it counts as expanded).
+%   BestH, Cut).  A state is queued once (Reached) and expanded once
+%   (Closed), as in Fast Downward: searching a state again when it is
+%   reached by a shorter path made depot 05 of bench/ipc take 3.6 times
+%   the expansions.  A state whose plan would pass the depth bound is
+%   not expanded (Cut becomes true), nor is one the relaxation cannot
+%   take to the goals; each counts as expanded.  Without a cut, running
+%   out of states proves there is no plan; after one it does not (a
+%   state cut may have a shorter path not taken), so the run then ends
+%   as paused(done, ...) and its turns pass to the other runs.
 boost_expansions(1000).
 
 forward_search(Queues0, Seq0, Ctx, Limits, Seen, Counts0, Outcome) :-
     Limits = limits(DB, _, _, _),
     Counts0 = counts(Expanded0, Generated0),
-    Seen = fseen(Task, Best, Closed),
-    Queues0 = queues(All0, Pref0, _, _),
+    Seen = fseen(Task, Reached, Closed),
+    Queues0 = queues(All0, Pref0, _, _, Cut),
     (   heap_size(All0, 0),
         heap_size(Pref0, 0)
     ->  Empty = true
     ;   Empty = false
     ),
-    (   search_stops(Empty, Queues0, Seq0, Limits, Counts0, Outcome0)
+    (   Empty == true,
+        Cut == true
+    ->  Outcome = paused(done, Seq0, Counts0)
+    ;   search_stops(Empty, Queues0, Seq0, Limits, Counts0, Outcome0)
     ->  Outcome = Outcome0
     ;   take_forward(Queues0, fnode(S, G, Path), Queues1),
-        (   trie_lookup(Closed, S, GClosed)
-        ->  G < GClosed,
-            trie_update(Closed, S, G)
-        ;   trie_insert(Closed, S, G)
-        )
+        trie_insert(Closed, S)
     ->  Expanded is Expanded0 + 1,
         Task = ftask(Ops, Goal, _, _, _, _),
+        G1 is G + 1,
         (   Goal /\ S =:= Goal
         ->  reverse(Path, Sequence),
             forward_plan(Ctx, Task, Sequence, Plan),
             Outcome = found(Plan, counts(Expanded, Generated0))
-        ;   G1 is G + 1,
-            G1 =< DB,
-            relaxed_plan(Ops, Goal, S, H, Layer1, Applicable)
+        ;   G1 > DB
+        ->  Queues1 = queues(All1, Pref1, Boost1, BestH1, _),
+            forward_search(queues(All1, Pref1, Boost1, BestH1, true), Seq0, Ctx, Limits,
+                           Seen, counts(Expanded, Generated0), Outcome)
+        ;   relaxed_plan(Ops, Goal, S, H, Layer1, Applicable)
         ->  boost_on_progress(H, Queues1, Queues2),
-            foldl(push_forward(S, G1, Path, H, Layer1, Best), Applicable,
+            foldl(push_forward(S, G1, Path, H, Layer1, Reached), Applicable,
                   Queues2-Seq0-Generated0, Queues-Seq-Generated),
             forward_search(Queues, Seq, Ctx, Limits, Seen,
                            counts(Expanded, Generated), Outcome)
         ;   forward_search(Queues1, Seq0, Ctx, Limits, Seen,
                            counts(Expanded, Generated0), Outcome)
         )
-    ;   % expanded before in as few steps
+    ;   % expanded before
         take_forward(Queues0, _, Queues1),
         forward_search(Queues1, Seq0, Ctx, Limits, Seen, Counts0, Outcome)
     ).
 
 %   The next node: from the preferred list while boosted, else from the
 %   list whose turn it is (the other one when that is empty).
-take_forward(queues(All0, Pref0, Boost0, BestH), Node, Queues) :-
+take_forward(queues(All0, Pref0, Boost0, BestH, Cut), Node, Queues) :-
     (   Boost0 > 0,
         get_from_heap(Pref0, _, Node0, Pref)
     ->  Boost is Boost0 - 1,
         Node = Node0,
-        Queues = queues(All0, Pref, Boost, BestH)
+        Queues = queues(All0, Pref, Boost, BestH, Cut)
     ;   Boost0 =:= 0,
         get_from_heap(All0, _, Node0, All)
     ->  Node = Node0,
-        Queues = queues(All, Pref0, -1, BestH)
+        Queues = queues(All, Pref0, -1, BestH, Cut)
     ;   get_from_heap(Pref0, _, Node0, Pref)
     ->  Node = Node0,
-        Queues = queues(All0, Pref, 0, BestH)
+        Queues = queues(All0, Pref, 0, BestH, Cut)
     ;   get_from_heap(All0, _, Node, All),
-        Queues = queues(All, Pref0, 0, BestH)
+        Queues = queues(All, Pref0, 0, BestH, Cut)
     ).
 
-boost_on_progress(H, queues(All, Pref, Boost0, BestH0), queues(All, Pref, Boost, BestH)) :-
+boost_on_progress(H, queues(All, Pref, Boost0, BestH0, Cut),
+                  queues(All, Pref, Boost, BestH, Cut)) :-
     (   BestH0 == inf
     ->  BestH = H,
         Boost = Boost0
@@ -2851,26 +2906,22 @@ boost_on_progress(H, queues(All, Pref, Boost0, BestH0), queues(All, Pref, Boost,
         Boost = Boost0
     ).
 
-push_forward(S, G, Path, H, Layer1, Best, Op, Queues0-Seq0-N0, Queues-Seq-N) :-
+push_forward(S, G, Path, H, Layer1, Reached, Op, Queues0-Seq0-N0, Queues-Seq-N) :-
     Op = op(_, _, _, Add, Del, _),
     S1 is (S /\ \ Del) \/ Add,
     (   S1 =\= S,
-        (   trie_lookup(Best, S1, G0)
-        ->  G < G0,
-            trie_update(Best, S1, G)
-        ;   trie_insert(Best, S1, G)
-        )
+        trie_insert(Reached, S1)
     ->  Seq is Seq0 + 1,
         N is N0 + 1,
         Key = H-Seq,
-        Queues0 = queues(All0, Pref0, Boost, BestH),
+        Queues0 = queues(All0, Pref0, Boost, BestH, Cut),
         Node = fnode(S1, G, [Op|Path]),
         add_to_heap(All0, Key, Node, All),
         (   Add /\ Layer1 =\= 0
         ->  add_to_heap(Pref0, Key, Node, Pref)
         ;   Pref = Pref0
         ),
-        Queues = queues(All, Pref, Boost, BestH)
+        Queues = queues(All, Pref, Boost, BestH, Cut)
     ;   Queues = Queues0,
         Seq = Seq0,
         N = N0

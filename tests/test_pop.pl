@@ -429,6 +429,15 @@ test(portfolio_takes_turns) :-
     assertion(EP > EZ),
     assertion(EP < EZ + EL).
 
+test(portfolio_strategy_slice) :-
+    % LCFR's own turns of 100,000 generated plans, ZLIFO's of 10: LCFR
+    % finds its plan in its first turn, as alone
+    pddl_search('gripper/p02', [], plan(PL, stats(EL, _, _)), _),
+    pddl_search('gripper/p02', [portfolio([[slice(100000)], [flaw_order(zlifo)]]), slice(10)],
+                plan(PP, stats(EP, _, _)), _),
+    assertion(PP =@= PL),
+    assertion(EP == EL).
+
 test(portfolio_first_strategy_first) :-
     pddl_search('gripper/p02', [flaw_order(zlifo)], plan(PZ, stats(EZ, _, _)), _),
     pddl_search('gripper/p02', [portfolio([[flaw_order(zlifo)], []])], plan(PP, stats(EP, _, _)), _),
