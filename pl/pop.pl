@@ -544,8 +544,8 @@ pddl_portfolio([ [search(forward), slice(20000)],
 %   run(Cfg, Heap, Seq, Seen, Counts): one strategy's search, its open
 %   list holding the roots.  Each strategy has its own set of plans
 %   seen: a plan one strategy has queued is not thereby done for another.
-%   A forward run (search(forward)) keeps fseen(Task, Best) in the
-%   place of Seen (see "Forward chaining"); one whose task does not
+%   A forward run (search(forward)) keeps fseen(Task, Reached, Closed)
+%   in the place of Seen (see "Forward chaining"); one whose task does not
 %   apply to the plan is left out.
 start_run(Ctx, Roots, Options, Strategy, Runs0, Runs) :-
     append(Strategy, Options, StrategyOptions),
@@ -2653,20 +2653,19 @@ separate([Act1-Q|Pairs], Act, P, DC0, DC) :-
 %   linearisation works, as for the other strategies.
 %
 %   ftask(Ops, Goal, S0, Atoms, Numbers, Goals): Ops is ops(Table,
-%   Triggers, Free, Counts, NAtoms, GoalIs), Table a term whose argument
-%   I is operator I, op(I, Action, Pre, Add, Del, Lists), the sets as
-%   integers over the atom numbers, Lists lists(PreIs, AddIs, DelIs) the
-%   same sets as lists; Triggers a term whose argument N+1 lists the
-%   operators with atom N among their preconditions, Free those with
-%   none, Counts a term whose argument I is the number of operator I's
-%   preconditions, NAtoms the number of atoms, GoalIs the goals';
-%   Goal the set of the goals, S0 the start state's; Atoms a term whose
-%   argument I+1 is atom I, Numbers an assoc from atom to number; Goals
-%   the goal atoms in agenda order.  A forward run keeps fseen(Task, Best) in
-%   the place of a set of plans seen, Best a trie from each state
-%   reached to the fewest steps it was reached in, so that a state met
-%   again by a shorter path is searched again: within the depth bound
-%   the search is complete, as every strategy is.
+%   Triggers, Free, Counts, NAtoms, GoalIs, GoalMarks), where Table is
+%   a term whose argument I is operator I, op(I, Action, Pre, Add, Del,
+%   Lists), the sets as integers over the atom numbers and Lists
+%   lists(PreIs, AddIs, DelIs) the same sets as lists; Triggers a term
+%   whose argument N+1 lists the operators with atom N among their
+%   preconditions, Free those with none; Counts a term whose argument I
+%   is the number of operator I's preconditions; NAtoms the number of
+%   atoms; GoalIs the goals' numbers and GoalMarks a term whose argument
+%   N+1 is g for a goal, else n.  Goal is the set of the goals, S0 the
+%   start state's; Atoms a term whose argument I+1 is atom I, Numbers an
+%   assoc from atom to number; Goals the goal atoms in agenda order.  A
+%   forward run keeps fseen(Task, Reached, Closed) in the place of a set
+%   of plans seen: the tries of the states queued and expanded.
 %
 %   The task applies only when the plan to complete is empty (no steps,
 %   links or constraints), its goals ground fluents, the start state
@@ -2707,7 +2706,10 @@ forward_task(Ctx, Roots, ftask(Ops, Goal, S0, Atoms, Numbers, Goals)) :-
     maplist([op(_, _, _, _, _, lists(PIs, _, _)), C]>>length(PIs, C), OpList, Cs),
     Counts =.. [counts|Cs],
     atoms_set(Goals, Numbers, Goal, GoalIs),
-    Ops = ops(Table, Triggers, Free, Counts, NAtoms, GoalIs),
+    length(Marks, NAtoms),
+    foldl(goal_mark(GoalIs), Marks, 0, _),
+    GoalMarks =.. [goals|Marks],
+    Ops = ops(Table, Triggers, Free, Counts, NAtoms, GoalIs, GoalMarks),
     atoms_set(State, Numbers, S0, _).
 
 ground_finish_fluent(Ctx, goal(C, N), C) :-
@@ -2745,6 +2747,13 @@ exact_check(Ctx, static-C) :-
 exact_check(Ctx, test-C) :-
     ctx_domain(Ctx, Domain),
     \+ \+ call(Domain:C).
+
+goal_mark(GoalIs, Mark, N, N1) :-
+    (   memberchk(N, GoalIs)
+    ->  Mark = g
+    ;   Mark = n
+    ),
+    N1 is N + 1.
 
 atom_numbers([], _, []).
 atom_numbers([A|As], I, [A-I|Pairs]) :-
@@ -2938,20 +2947,21 @@ push_forward(S, G, Path, H, Layer1, Reached, Op, Queues0-Seq0-N0, Queues-Seq-N) 
 %   The relaxed planning graph is built by counting (as FF does): each
 %   operator's count of preconditions not yet reached goes down as they
 %   are reached, and the operator is applied, once, in the layer where
-%   it reaches 0.  Per call, the terms Level and Achiever (one argument
+%   it reaches 0 (the count is a fresh copy per call, changed in place
+%   by nb_setarg/3: no trail).  Per call, the terms Level and Achiever (one argument
 %   per atom, unbound until the atom is reached: its first layer and
 %   the operator that first reached it) and a copy of Counts; the
 %   relaxed plan takes, from each goal down, each atom's first
 %   achiever, every operator once.
 
 relaxed_plan(Ops, Goal, S, H, Layer1, Applicable) :-
-    Ops = ops(Table, Triggers, Free, Counts0, NAtoms, GoalIs),
+    Ops = ops(Table, Triggers, Free, Counts0, NAtoms, GoalIs, GoalMarks),
     duplicate_term(Counts0, Counts),
     functor(Level, level, NAtoms),
     functor(Achiever, achiever, NAtoms),
     set_atoms(S, Level, StateIs),
     Missing is popcount(Goal /\ \ S),
-    Graph = graph(Table, Triggers, Counts, Level, Achiever, Goal),
+    Graph = graph(Table, Triggers, Counts, Level, Achiever, GoalMarks),
     fire_operators(Free, Graph, 0, [], Next0, Missing, Missing1, [], Applicable0),
     reach_layer(StateIs, Graph, 0, Next0, Next, Missing1, Missing2, Applicable0, Applicable),
     relaxed_layers(Next, Graph, 1, Missing2),
@@ -2981,22 +2991,31 @@ relaxed_layers(Current, Graph, L, Missing0) :-
     ).
 
 %   The atoms Current of layer L wake the operators they complete.
+%   Past the first layer (whose operators are the state's applicable
+%   ones, all wanted), the layer stops once every goal is reached.
 reach_layer([], _, _, Next, Next, Missing, Missing, Ap, Ap).
 reach_layer([N|Ns], Graph, L, Next0, Next, Missing0, Missing, Ap0, Ap) :-
-    Graph = graph(_, Triggers, Counts, _, _, _),
-    N1 is N + 1,
-    arg(N1, Triggers, Ids),
-    complete_operators(Ids, Counts, Graph, L, Next0, Next1, Missing0, Missing1, Ap0, Ap1),
-    reach_layer(Ns, Graph, L, Next1, Next, Missing1, Missing, Ap1, Ap).
+    (   Missing0 == 0,
+        L > 0
+    ->  Next = Next0,
+        Missing = 0,
+        Ap = Ap0
+    ;   Graph = graph(_, Triggers, Counts, _, _, _),
+        N1 is N + 1,
+        arg(N1, Triggers, Ids),
+        complete_operators(Ids, Counts, Graph, L, Next0, Next1, Missing0, Missing1, Ap0, Ap1),
+        reach_layer(Ns, Graph, L, Next1, Next, Missing1, Missing, Ap1, Ap)
+    ).
 
 complete_operators([], _, _, _, Next, Next, Missing, Missing, Ap, Ap).
 complete_operators([Id|Ids], Counts, Graph, L, Next0, Next, Missing0, Missing, Ap0, Ap) :-
     arg(Id, Counts, C0),
-    C is C0 - 1,
-    setarg(Id, Counts, C),
-    (   C =:= 0
-    ->  fire_operators([Id], Graph, L, Next0, Next1, Missing0, Missing1, Ap0, Ap1)
-    ;   Next1 = Next0,
+    (   C0 == 1
+    ->  nb_setarg(Id, Counts, 0),
+        fire_operators([Id], Graph, L, Next0, Next1, Missing0, Missing1, Ap0, Ap1)
+    ;   C is C0 - 1,
+        nb_setarg(Id, Counts, C),
+        Next1 = Next0,
         Missing1 = Missing0,
         Ap1 = Ap0
     ),
@@ -3006,29 +3025,29 @@ complete_operators([Id|Ids], Counts, Graph, L, Next0, Next, Missing0, Missing, A
 %   reached in layer L+1, with them as achievers.
 fire_operators([], _, _, Next, Next, Missing, Missing, Ap, Ap).
 fire_operators([Id|Ids], Graph, L, Next0, Next, Missing0, Missing, Ap0, Ap) :-
-    Graph = graph(Table, _, _, Level, Achiever, Goal),
+    Graph = graph(Table, _, _, Level, Achiever, GoalMarks),
     arg(Id, Table, Op),
     Op = op(_, _, _, _, _, lists(_, AIs, _)),
     L1 is L + 1,
-    reach_adds(AIs, Id, L1, Level, Achiever, Goal, Next0, Next1, Missing0, Missing1),
+    reach_adds(AIs, Id, L1, Level, Achiever, GoalMarks, Next0, Next1, Missing0, Missing1),
     fire_operators(Ids, Graph, L, Next1, Next, Missing1, Missing, [Op|Ap0], Ap).
 
 reach_adds([], _, _, _, _, _, Next, Next, Missing, Missing).
-reach_adds([N|Ns], Id, L, Level, Achiever, Goal, Next0, Next, Missing0, Missing) :-
+reach_adds([N|Ns], Id, L, Level, Achiever, GoalMarks, Next0, Next, Missing0, Missing) :-
     N1 is N + 1,
     arg(N1, Level, V),
     (   var(V)
     ->  V = L,
         arg(N1, Achiever, Id),
         Next1 = [N|Next0],
-        (   getbit(Goal, N) =:= 1
+        (   arg(N1, GoalMarks, g)
         ->  Missing1 is Missing0 - 1
         ;   Missing1 = Missing0
         )
     ;   Next1 = Next0,
         Missing1 = Missing0
     ),
-    reach_adds(Ns, Id, L, Level, Achiever, Goal, Next1, Next, Missing1, Missing).
+    reach_adds(Ns, Id, L, Level, Achiever, GoalMarks, Next1, Next, Missing1, Missing).
 
 %   Atom N of the relaxed plan: nothing when it holds in the state or
 %   was met before; else its achiever, counted once, and the achiever's
