@@ -10,7 +10,10 @@
 
     CPU time (statistics(cputime)) of the whole pop_search/5 call, its
     context included; the machine's load average is printed with it, as
-    a shared machine slows CPU time too (caches).  Run by `make bench`
+    a shared machine slows CPU time too (caches).  Inferences per
+    expansion (statistics(inferences), the same call) do not depend on
+    the load: they compare versions where CPU times on a busy machine
+    scatter.  Run by `make bench`
     as `swipl -q bench/bench_node_rate.pl`; bench/results/search.md
     records figures.
 */
@@ -41,8 +44,8 @@ main :-
     load_average(Load),
     format("node rate: ~d expansions at most, depth 200, load average ~w~n",
            [Budget, Load]),
-    format("~w~t~14|~w~t~30|~w~t~44|~w~t~56|~w~t~68|~w~n",
-           [task, strategy, result, expanded, 'cpu s', 'nodes/s']),
+    format("~w~t~14|~w~t~30|~w~t~44|~w~t~56|~w~t~68|~w~t~78|~w~n",
+           [task, strategy, result, expanded, 'cpu s', 'nodes/s', 'inferences/node']),
     forall(( member(Task, [gripper-'03', blocks-'07']),
              strategy(Name, Options)
            ),
@@ -64,9 +67,11 @@ rate(Dom-Num, Name, Options) :-
     pddl_load(DomainFile, ProblemFile, Domain, State, Goals),
     initial_plan(Goals, Plan0),
     garbage_collect,
+    statistics(inferences, I0),
     statistics(cputime, C0),
     pop_search(Domain, State, Plan0, Result, Options),
     statistics(cputime, C1),
+    statistics(inferences, I1),
     Cpu is C1 - C0,
     Result =.. [Kind, _, stats(Expanded, _, _)],
     (   Kind == plan
@@ -74,8 +79,9 @@ rate(Dom-Num, Name, Options) :-
     ;   Result = no_plan(Outcome, _)
     ),
     Rate is Expanded / max(Cpu, 0.001),
-    format("~w ~w~t~14|~w~t~30|~w~t~44|~d~t~56|~3f~t~68|~0f~n",
-           [Dom, Num, Name, Outcome, Expanded, Cpu, Rate]).
+    PerNode is (I1 - I0) / max(Expanded, 1),
+    format("~w ~w~t~14|~w~t~30|~w~t~44|~d~t~56|~3f~t~68|~0f~t~78|~0f~n",
+           [Dom, Num, Name, Outcome, Expanded, Cpu, Rate, PerNode]).
 
 %   The 1-minute load average, from /proc/loadavg where there is one.
 load_average(Load) :-
