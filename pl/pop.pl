@@ -526,16 +526,17 @@ plan_estimate(Domain0, State, Plan, Heuristic, H) :-
 %   Chosen on the IPC problems of bench/ipc (bench/bench_pddl.py):
 %   forward chaining first (it solves blocks, depot and gripper
 %   problems none of the plan-space strategies solves in 20,000
-%   expansions), with turns of 20,000 plans generated (one of its
-%   plans costs a tenth of a plan-space one: depot 05 takes it 45,000
-%   in 10 CPU s), then the plan-space strategies, which also complete
-%   plans that already have steps (the continuous agent's repairs),
-%   where forward chaining does not apply.
+%   expansions), with turns of 100,000 plans generated (one of its
+%   plans costs a tenth of a plan-space one or less; depot 05 takes
+%   it 45,000, 9 CPU s, where turns of 20,000 gave the plan-space
+%   strategies 4 CPU s in between), then the plan-space strategies,
+%   which also complete plans that already have steps (the continuous
+%   agent's repairs), where forward chaining does not apply.
 
 pddl_search_options([portfolio(Portfolio), prune_no_effect(true)]) :-
     pddl_portfolio(Portfolio).
 
-pddl_portfolio([ [search(forward), slice(20000)],
+pddl_portfolio([ [search(forward), slice(100000)],
                  [flaw_order(lcfr_loc_conf), threat_order(lr)],
                  [heuristic(addr), flaw_order(zlifo)],
                  []
