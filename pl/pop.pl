@@ -2657,11 +2657,12 @@ separate([Act1-Q|Pairs], Act, P, DC0, DC) :-
 %   Triggers, Free, Counts, NAtoms, GoalIs, GoalMarks), where Table is
 %   a term whose argument I is operator I, op(I, Action, Pre, Add, Del,
 %   Lists), the sets as integers over the atom numbers and Lists
-%   lists(PreIs, AddIs, DelIs) the same sets as lists; Triggers a term
-%   whose argument N+1 lists the operators with atom N among their
+%   lists(PreIs, AddIs, DelIs, FluidIs) the same sets as lists, and the
+%   fluid preconditions (fluid_preconditions/3); Triggers a term whose
+%   argument N+1 lists the operators with atom N among their fluid
 %   preconditions, Free those with none; Counts a term whose argument I
-%   is the number of operator I's preconditions; NAtoms the number of
-%   atoms; GoalIs the goals' numbers and GoalMarks a term whose argument
+%   is the number of operator I's fluid preconditions; NAtoms the number
+%   of atoms; GoalIs the goals' numbers and GoalMarks a term whose argument
 %   N+1 is g for a goal, else n.  Goal is the set of the goals, S0 the
 %   start state's; Atoms a term whose argument I+1 is atom I, Numbers an
 %   assoc from atom to number; Goals the goal atoms in agenda order.  A
@@ -2698,20 +2699,34 @@ forward_task(Ctx, Roots, ftask(Ops, Goal, S0, Atoms, Numbers, Goals)) :-
     atom_numbers(Sorted, 0, Pairs),
     list_to_assoc(Pairs, Numbers),
     Atoms =.. [atoms|Sorted],
+    atoms_set(State, Numbers, S0, _),
     length(Ops0, NOps),
     numlist_from(1, NOps, Ids),
-    maplist(numbered_operator(Numbers), Ids, Ops0, OpList),
+    maplist(numbered_operator(Numbers), Ids, Ops0, OpList0),
+    foldl([op(_, _, _, _, Del, _), D0, D]>>(D is D0 \/ Del), OpList0, 0, Deleted),
+    Rigid is S0 /\ \ Deleted,
+    maplist(fluid_preconditions(Rigid), OpList0, OpList),
     Table =.. [table|OpList],
     length(Sorted, NAtoms),
     operator_triggers(OpList, NAtoms, Triggers, Free),
-    maplist([op(_, _, _, _, _, lists(PIs, _, _)), C]>>length(PIs, C), OpList, Cs),
+    maplist([op(_, _, _, _, _, lists(_, _, _, FIs)), C]>>length(FIs, C), OpList, Cs),
     Counts =.. [counts|Cs],
     atoms_set(Goals, Numbers, Goal, GoalIs),
     length(Marks, NAtoms),
     foldl(goal_mark(GoalIs), Marks, 0, _),
     GoalMarks =.. [goals|Marks],
-    Ops = ops(Table, Triggers, Free, Counts, NAtoms, GoalIs, GoalMarks),
-    atoms_set(State, Numbers, S0, _).
+    Ops = ops(Table, Triggers, Free, Counts, NAtoms, GoalIs, GoalMarks).
+
+%   The fluid preconditions of an operator: those an operator deletes or
+%   the start state lacks.  The others (depot's at(hoist0, depot0)) hold
+%   in every reachable state: the relaxation need not count them, and
+%   they would wake every operator of the place in every evaluation.
+fluid_preconditions(Rigid, op(Id, A, Pre, Add, Del, lists(PIs, AIs, DIs)),
+                    op(Id, A, Pre, Add, Del, lists(PIs, AIs, DIs, FIs))) :-
+    exclude(in_set(Rigid), PIs, FIs).
+
+in_set(Set, N) :-
+    getbit(Set, N) =:= 1.
 
 ground_finish_fluent(Ctx, goal(C, N), C) :-
     N == finish,
@@ -2778,8 +2793,8 @@ numbered_operator(Numbers, Id, o(A, Ps, As, Ds),
 %   Triggers: argument N+1 the operators (their numbers) with atom N
 %   among their preconditions.
 operator_triggers(OpList, NAtoms, Triggers, Free) :-
-    findall(N-Id, ( member(op(Id, _, _, _, _, lists(PIs, _, _)), OpList),
-                    member(N, PIs)
+    findall(N-Id, ( member(op(Id, _, _, _, _, lists(_, _, _, FIs)), OpList),
+                    member(N, FIs)
                   ),
             Pairs0),
     keysort(Pairs0, Pairs),
@@ -2787,7 +2802,7 @@ operator_triggers(OpList, NAtoms, Triggers, Free) :-
     Last is NAtoms - 1,
     trigger_args(0, Last, Groups, Args),
     Triggers =.. [triggers|Args],
-    findall(Id, member(op(Id, _, _, _, _, lists([], _, _)), OpList), Free).
+    findall(Id, member(op(Id, _, _, _, _, lists(_, _, _, [])), OpList), Free).
 
 trigger_args(N, Last, Groups, Args) :-
     (   N > Last
@@ -3028,7 +3043,7 @@ fire_operators([], _, _, Next, Next, Missing, Missing, Ap, Ap).
 fire_operators([Id|Ids], Graph, L, Next0, Next, Missing0, Missing, Ap0, Ap) :-
     Graph = graph(Table, _, _, Level, Achiever, GoalMarks),
     arg(Id, Table, Op),
-    Op = op(_, _, _, _, _, lists(_, AIs, _)),
+    Op = op(_, _, _, _, _, lists(_, AIs, _, _)),
     L1 is L + 1,
     reach_adds(AIs, Id, L1, Level, Achiever, GoalMarks, Next0, Next1, Missing0, Missing1),
     fire_operators(Ids, Graph, L, Next1, Next, Missing1, Missing, [Op|Ap0], Ap).
@@ -3072,8 +3087,8 @@ relaxed_support(Table, Level, Achiever, Marks, Used, N, H0-L0, H-L) :-
             L = L1
         ;   U = used,
             H1 is H0 + 1,
-            arg(Id, Table, op(_, _, _, _, _, lists(PIs, _, _))),
-            foldl(relaxed_support(Table, Level, Achiever, Marks, Used), PIs, H1-L1, H-L)
+            arg(Id, Table, op(_, _, _, _, _, lists(_, _, _, FIs))),
+            foldl(relaxed_support(Table, Level, Achiever, Marks, Used), FIs, H1-L1, H-L)
         )
     ).
 
@@ -3111,7 +3126,7 @@ finish_link(Numbers, Info, G, Ls, [cl(From, G, finish)|Ls]) :-
 add_ordering(X < Y, Ord0, Ord) :-
     add_order(X, Y, Ord0, Ord).
 
-forward_step(Atoms, op(_, A, _, _, _, lists(PIs, AIs, DIs)), s(K, I0, As, Ls0, Os0),
+forward_step(Atoms, op(_, A, _, _, _, lists(PIs, AIs, DIs, _)), s(K, I0, As, Ls0, Os0),
              s(K1, I, [act(K, A)|As], Ls, Os)) :-
     K1 is K + 1,
     foldl(read_atom(Atoms, K), PIs, I0-(Ls0-Os0), I1-(Ls-Os1)),
