@@ -40,10 +40,17 @@ The navigation primitives:
 The planner's actions on the ball (grab, carry, kick, and a ball that
 comes to a player on a move or holding a cell) are executed with more
 care than the reactive behaviours, which keep the baseline's aim at
-where the ball will be after the trip (ball_lead/3): they go for the point where the robot meets the ball on its
-path (ball_intercept/3), so a ball rolling at the player is met, not
-backed away from; and a ball against a side wall, with no room behind
-it to push it at the goal, is pushed along the wall.
+where the ball will be after the trip (ball_lead/3): they go for the
+point where the robot meets the ball on its path (ball_intercept/3), so
+a ball rolling at the player is met, not backed away from; a ball
+against a side wall, with no room behind it to push it at the goal, is
+pushed along the wall; and a ball at the robot's face is struck: the
+robot turns its face onto the line from the ball to the target while it
+drives through, so the ball leaves on that line even when the robot
+stood off it (a penalty kick's kicker stands on the goal's axis). The
+target is the point of the goal mouth, 3 cm inside a post or its
+centre, farthest from every opponent where it stands and where its
+heading takes it first (shot_target/3).
 
 No input gives an arithmetic error: every division is by a constant or
 by a distance checked to be positive, and the speeds are scaled, never
@@ -179,7 +186,8 @@ intention_wheels(I, _, _, _) :-
 planned_shot(World, Robot, W) :-
     shot_target(World, Robot, T),
     max_speed(V),
-    approach_ball(World, Robot, T, [speed(V), intercept(true), along_walls(true)], W).
+    approach_ball(World, Robot, T,
+                  [speed(V), intercept(true), along_walls(true), strike(true)], W).
 
 %   The ball is near enough in front of a robot (on its side towards
 %   the opponent goal) for it to go through the ball at the goal.
@@ -307,6 +315,18 @@ avoid_obstacles(World, Name, X, Y, TX, TY, AX, AY) :-
         AY = TY
     ).
 
+%   The ball's centre lies in front of the robot's face, within
+%   strike_reach_m/2 of the robot's centre and strike_face_m/1 of its
+%   axis (robot frame).
+ball_on_face(X, Y, Th, BX, BY) :-
+    Fwd is (BX - X)*cos(Th) + (BY - Y)*sin(Th),
+    Side is -(BX - X)*sin(Th) + (BY - Y)*cos(Th),
+    strike_reach_m(Reach),
+    strike_face_m(Face),
+    Fwd > 0.0,
+    Fwd < Reach,
+    abs(Side) < Face.
+
 %!  approach_ball(+World, +Robot, +Target, +Options, -Wheels) is det.
 %
 %   Wheel speeds that bring Robot behind the ball on the line from
@@ -347,7 +367,19 @@ approach_ball(World, Robot, point(GX, GY), Options, Wheels) :-
     field_geometry(robot_size_m, Behind),
     push_cone(Margin, Lat0, Widening, MaxHeadErr),
     beside_ball_m(Beside),
-    (   Along < -Margin,
+    (   option(strike(true), Options),
+        World.ball = ball(NowX, NowY, _, _),
+        ball_on_face(X, Y, Th, NowX, NowY),
+        strike_cone_rad(MaxStrikeErr),
+        abs(HeadErr) < MaxStrikeErr
+    ->  % the ball at the robot's face: turn the face onto the target
+        % while driving through, so the ball leaves along the target
+        % line even from a robot that stands off it
+        strike_gain(StrikeGain),
+        Omega is StrikeGain*HeadErr,
+        wheels_for(Speed, Omega, L, R),
+        Wheels = wheels(L, R)
+    ;   Along < -Margin,
         abs(Lat) < Lat0 + Widening*abs(Along),
         abs(HeadErr) < MaxHeadErr
     ->  % behind the ball and facing the target: push through it
@@ -486,7 +518,9 @@ smallest_positive(T1, T2, T) :-
 %
 %   The point of the opponent goal mouth to shoot at: of three aim
 %   points across the goal, the one farthest from every opponent's line
-%   of defence (its distance to the segment ball -> aim point).
+%   of defence (its distance to the segment ball -> aim point), an
+%   opponent counted where it stands and where it gets first along its
+%   heading (reach_along_heading_m/1).
 %
 %   @error type_error(dict, World).
 
@@ -518,10 +552,15 @@ last_pair([_|Ps], P) :-
     last_pair(Ps, P).
 
 clearance(World, BX, BY, GX, GY, Clear) :-
+    reach_along_heading_m(Reach),
     findall(D,
             ( member(Opp, World.opps),
-              robot_x(Opp, OX),
-              robot_y(Opp, OY),
+              robot_x(Opp, OX0),
+              robot_y(Opp, OY0),
+              robot_theta(Opp, OTh),
+              member(K, [0.0, 1.0, -1.0]),
+              OX is OX0 + K*Reach*cos(OTh),
+              OY is OY0 + K*Reach*sin(OTh),
               segment_distance(BX, BY, GX, GY, OX, OY, D)
             ),
             Ds),
@@ -596,6 +635,23 @@ avoid_corridor(0.05, 0.35, 0.1, 0.13).
 %   ball still leaves the robot's face forwards), pushes through it.
 push_cone(0.02, 0.025, 0.15, 0.6).
 
+%   With strike(true), a ball whose centre is at most 11 cm ahead of
+%   the robot's centre (a 4 cm gap between face and ball) and within
+%   3 cm of its axis (the face is 7.5 cm wide) is struck: the robot
+%   drives at full speed while it turns its face onto the line from the
+%   ball to the target, at 30 rad/s per rad of error (a 25 degree turn
+%   in three frames), as long as that line is within 45 degrees of its
+%   heading. In the simulator a ball on the penalty mark, struck so
+%   from the kicker's place kick pose, crosses the goal line 16-17 cm
+%   off the goal's axis for an aim 16 cm off, at 1.2 m/s; the push
+%   below (gain 8 towards a point 25 cm beyond the ball) sends it 4 cm
+%   off, at the goalkeeper.
+strike_reach_m(0.11).
+strike_face_m(0.03).
+strike_gain(30.0).
+strike_cone_rad(V) :-
+    V is pi/4.
+
 %   It aims 25 cm beyond the ball while pushing: far enough that the
 %   heading does not swing as the robot reaches the ball.
 push_through_m(0.25).
@@ -652,9 +708,18 @@ arrived_m(0.03).
 %   time over a typical pass of 30 cm at its speed off a push.
 pass_lead_s(0.3).
 
-%   The shot's aim points lie at 0 and +-30 % of the goal width from the
-%   goal's centre: inside the posts by a ball's width, 4 cm, of the
-%   0.4 m goal. A goal mouth with no opponent in front of it counts as
+%   The shot's aim points lie at 0 and +-42.5 % of the goal width from
+%   the goal's centre: 3 cm inside the posts of the 0.4 m goal, the
+%   ball's edge 1 cm inside them. From the penalty mark that is a
+%   24 degree turn of the strike; Rakiduam 2007's goalkeeper, which
+%   comes out at a ball in its penalty area, stopped most strikes of
+%   17-22 degrees (aims 12-16 cm off the axis). A goal mouth with no opponent in front of it counts as
 %   10 m clear, farther than any field's diagonal.
-aim_spread(0.3).
+aim_spread(0.425).
+%   An opponent stands in the way of a shot from where it is and from
+%   where it gets first: a differential-drive robot moves along its
+%   heading, forwards or backwards, and covers 10 cm that way in the
+%   quarter second a shot takes to the goal from the penalty mark,
+%   while it must turn before it moves sideways.
+reach_along_heading_m(0.1).
 open_goal_clearance_m(10.0).
