@@ -25,7 +25,9 @@ team's statistics as JSON when the match ends.
 `bin/cpop match` plays a whole match: it starts the simulator
 (`python -m soccersim serve`, on free ports of 127.0.0.1; built-in `idle`
 and `chase` teams run inside it) and a `bin/cpop team` process for each
-Prolog side, waits for the match to end, and prints the score, where the
+Prolog side (waiting up to 30 s for them to join: a team's start, its
+libraries and threads, takes seconds on a loaded machine), waits for the
+match to end, and prints the score, where the
 replay and the result are, and each team's statistics. Every process it
 started is stopped when it returns, also on an error, an interrupt
 (Ctrl-C) or a crashed team.
@@ -413,7 +415,7 @@ start_simulator(Ctx, sim(Pid, Out), Endpoint) :-
              '--league', Ctx.league, '--rules', Ctx.rules,
              '--blue', BlueArg, '--yellow', YellowArg,
              '--result', Ctx.result, '--quiet',
-             '--frame-timeout', '2'],
+             '--frame-timeout', '2', '--start-timeout', '30'],
     (   Ctx.view == true
     ->  append(Args0, ['--view'], Args1)
     ;   Args1 = Args0
