@@ -17,7 +17,9 @@ perceptions.  For every configuration it reports:
 
 - goals: the share of episodes whose goal was reached;
 - reply p50/p99: the agent's reply time, each episode's first reply
-  left out (it pays for loading the domain);
+  left out (it pays for loading the domain); and the CPU time the
+  agent's thread ran for each reply (Linux's /proc/PID/schedstat), which
+  a loaded machine does not inflate as it does the wall time;
 - noop run: the longest run of consecutive `noop` replies in states
   where a plan exists, checked by `bin/cpop plan` on the same state and
   goal with `--time-limit` the agent's cycle time and its depth bound;
@@ -35,6 +37,7 @@ commit) on the same seeds.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import random
@@ -145,8 +148,15 @@ class Agent:
         self.proc = subprocess.Popen([str(cpop), "agent", *args], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
 
-    def ask(self, line: str) -> tuple[str, float]:
+    def cpu_s(self) -> float:
+        """The CPU time the agent's main thread has run, from Linux's schedstat (ns)."""
+        with open(f"/proc/{self.proc.pid}/schedstat") as f:
+            return int(f.read().split()[0]) / 1e9
+
+    def ask(self, line: str) -> tuple[str, float, float]:
+        """The reply to line, its wall time and the agent's CPU time for it (s)."""
         assert self.proc.stdin and self.proc.stdout
+        cpu0 = self.cpu_s()
         t0 = time.monotonic()
         self.proc.stdin.write(line + "\n")
         self.proc.stdin.flush()
@@ -154,7 +164,7 @@ class Agent:
         if not ready:
             raise RuntimeError(f"no reply in {REPLY_TIMEOUT_S} s")
         reply = self.proc.stdout.readline().strip()
-        return reply, time.monotonic() - t0
+        return reply, time.monotonic() - t0, self.cpu_s() - cpu0
 
     def close(self) -> None:
         if self.proc.poll() is None:
@@ -188,9 +198,13 @@ class Episode:
     reached: bool
     steps: int
     replies_s: list[float]
+    replies_cpu_s: list[float] = field(default_factory=list)
     noops_with_plan: list[int] = field(default_factory=list)  # lengths of runs
     bad_actions: int = 0
     noops: int = 0
+    log: list[dict] = field(default_factory=list)  # one record per perception, for --log
+    start: list = field(default_factory=list)
+    goal: list = field(default_factory=list)
 
 
 def episode(cpop: Path, domain: str, n: int, seed: int, tmp: Path) -> Episode:
@@ -209,22 +223,31 @@ def episode(cpop: Path, domain: str, n: int, seed: int, tmp: Path) -> Episode:
         problem.write_text(pddl_problem(state, goal, blocks))
         agent = Agent(cpop, [str(PDDL_DOMAIN), str(problem)])
         show = pddl_state
-    result = Episode(False, 0, [])
+    result = Episode(False, 0, [], start=sorted(state), goal=sorted(goal))
     run = 0
     try:
         for step in range(MAX_STEPS):
+            record: dict = {"step": step + 1}
             if rng.random() < OTHERS:
-                state = apply_move(state, rng.choice(legal_moves(state, blocks)))
+                other = rng.choice(legal_moves(state, blocks))
+                state = apply_move(state, other)
+                record["other"] = other
             if satisfied(state, goal):
                 result.reached = True
                 break
             result.steps = step + 1
-            reply, seconds = agent.ask(show(state, blocks))
+            record["missing"] = sorted(goal - state)
+            reply, seconds, cpu_s = agent.ask(show(state, blocks))
             result.replies_s.append(seconds)
+            result.replies_cpu_s.append(cpu_s)
+            record.update(reply=reply, reply_ms=round(1000 * seconds, 1),
+                          cpu_ms=round(1000 * cpu_s, 1))
+            result.log.append(record)
             move = parse_reply(reply)
             if move is None:
                 result.noops += 1
-                if plan_exists(cpop, domain, state, goal, blocks, tmp):
+                record["plan_exists"] = plan_exists(cpop, domain, state, goal, blocks, tmp)
+                if record["plan_exists"]:
                     run += 1
                 else:
                     result.noops_with_plan.append(run)
@@ -234,12 +257,14 @@ def episode(cpop: Path, domain: str, n: int, seed: int, tmp: Path) -> Episode:
             run = 0
             if move not in legal_moves(state, blocks):
                 result.bad_actions += 1
+                record["bad"] = True
                 continue
             if rng.random() < SLIP:
                 b, src, dst = move
                 elsewhere = [m for m in legal_moves(state, blocks) if m[0] == b and m[2] != dst]
                 if elsewhere:
                     move = rng.choice(elsewhere)
+                    record["slipped_to"] = move
             state = apply_move(state, move)
         else:
             result.reached = satisfied(state, goal)
@@ -264,6 +289,9 @@ def main() -> int:
     ap.add_argument("--domains", nargs="+", default=["prolog", "pddl"], choices=["prolog", "pddl"])
     ap.add_argument("--cpop", type=Path, default=REPO / "bin" / "cpop",
                     help="the bin/cpop to run (default this checkout's)")
+    ap.add_argument("--log", type=Path,
+                    help="write every episode, perception by perception, to this file "
+                         "(JSON lines: seed, start, goal, outcome and the replies)")
     args = ap.parse_args()
 
     load = os.getloadavg()
@@ -274,25 +302,39 @@ def main() -> int:
           f"bin/cpop at {commit}; {args.episodes} episodes each, <= {MAX_STEPS} perceptions, "
           f"slip {SLIP}, others {OTHERS}")
     print("| domain | blocks | goals reached | steps mean | reply p50 ms | reply p99 ms "
-          "| longest noop run with a plan | noops | bad actions |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| reply CPU p50 / p99 ms | longest noop run with a plan | noops | bad actions |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     status = 0
+    log = args.log.open("w") if args.log else None
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
         for domain in args.domains:
             for n in args.blocks:
-                eps = [episode(args.cpop, domain, n, SEED_BASE + 100 * n + k, tmp)
-                       for k in range(args.episodes)]
+                eps = []
+                for k in range(args.episodes):
+                    seed = SEED_BASE + 100 * n + k
+                    e = episode(args.cpop, domain, n, seed, tmp)
+                    eps.append(e)
+                    if log:
+                        log.write(json.dumps({"domain": domain, "blocks": n, "seed": seed,
+                                              "start": e.start, "goal": e.goal,
+                                              "reached": e.reached, "steps": e.steps,
+                                              "noops": e.noops, "perceptions": e.log}) + "\n")
+                        log.flush()
                 replies = [s for e in eps for s in e.replies_s[1:]]
+                cpu = [s for e in eps for s in e.replies_cpu_s[1:]]
                 reached = sum(e.reached for e in eps)
                 longest = max(max(e.noops_with_plan) for e in eps)
                 bad = sum(e.bad_actions for e in eps)
                 print(f"| {domain} | {n} | {reached}/{len(eps)} ({100 * reached / len(eps):.0f} %) "
                       f"| {statistics.mean(e.steps for e in eps):.1f} "
                       f"| {1000 * percentile(replies, 0.5):.0f} | {1000 * percentile(replies, 0.99):.0f} "
+                      f"| {1000 * percentile(cpu, 0.5):.0f} / {1000 * percentile(cpu, 0.99):.0f} "
                       f"| {longest} | {sum(e.noops for e in eps)} | {bad} |", flush=True)
                 if bad:
                     status = 1
+    if log:
+        log.close()
     load = os.getloadavg()
     print(f"load at the end {load[0]:.1f} {load[1]:.1f} {load[2]:.1f}")
     return status

@@ -12,7 +12,8 @@
             remove_unsupported_links/2, % +Plan0, -Plan
             remove_redundant_actions/2, % +Plan0, -Plan
             solve_open_preconditions/3, % +Plan0, +DepthBound, -Plan
-            solve_open_preconditions/4, % +Plan0, +DepthBound, -Plan, +Options
+            solve_open_preconditions/4, % +Plan0, +DepthBound, -Plan, -Outcome
+            solve_open_preconditions/5, % +Plan0, +DepthBound, -Plan, -Outcome, +Options
             unexecuted_action/3,        % +Plan0, -Plan, -Action
             remove_historical_goals/2,  % +Plan0, -Plan
             plan_goals/2,               % +Plan, -Goals
@@ -87,16 +88,24 @@ are known to remove_flaw/4 only through that thread-local setting.
     setting/2,
     pending_goal/1,
     believed/1,                         % Percepts of the newest update_effects/1
-    fixed_point/5,                      % Percepts, Context, Plan, Action, Outcome
-    suspended/4.                        % Role, Key, Search, Expanded
+    fixed_point/5.                      % Percepts, Context, Plan, Action, Outcome
 
-%   suspended(Role, Key, Search, Expanded): the search of step 4 in
-%   Role (repair, fallback) that ran out of budget, for the next cycle
-%   to resume.  A clause, so a copy: the search refers to atoms (the keys
-%   of the plans it has seen) that no stack may hold by the next cycle,
-%   and a clause keeps them.  (Kept in a global variable by nb_setval/2,
-%   lockstep matches of one seed came out differently from run to run,
-%   and alike with atom garbage collection off.)
+%   The searches of step 4 that ran out of budget, for the next cycle to
+%   resume, are the calling thread's backtrackable global variable
+%   `cpop_suspended`: a list of suspended(Role, Key, Kind, Search,
+%   Expanded, Live), Role `repair` or `fallback`, Kind `paused` or
+%   `no_plan` (exhausted).  b_setval/2 does not copy: a
+%   search of thousands of plans is hundreds of thousands of cells, and
+%   a copy to a clause and back (assertz/1, retract/1) or to a global
+%   variable (nb_setval/2) cost as much as the search piece itself and
+%   grew with every cycle (bench/results/agent-2.md).  The loops that
+%   call remove_flaw/5 (cli.pl, agent.pl, continuouspop/2) recurse
+%   without backtracking over a cycle, so the value lives on; a cycle
+%   left by an exception is undone, and its search with it.  A resumed
+%   search updates its set of plans seen in place, which no undoing
+%   reverts: Live, live(true), is set to live(used) (nb_setarg/3) when
+%   the search is taken to be resumed, so a search whose piece was
+%   interrupted is never resumed, only started again.
 
 %!  holds(?Fluent, ?Time) is nondet.
 %
@@ -244,14 +253,13 @@ remove_flaw(Plan0, DB, Plan, Action, Outcome) :-
     add_new_goals(Plan0, Plan1),
     remove_unsupported_links(Plan1, Plan2),
     remove_redundant_actions(Plan2, Plan3),
-    (   solve_open_preconditions(Plan3, DB, Plan4)
-    ->  Outcome = planned,
-        unexecuted_action(Plan4, Plan5, Action),
+    solve_open_preconditions(Plan3, DB, Plan4, Outcome),
+    (   Outcome == planned
+    ->  unexecuted_action(Plan4, Plan5, Action),
         remove_historical_goals(Plan5, Plan)
-    ;   Outcome = replan,
-        Action = noop,
-        Plan = Plan3,
-        debug(cpop(continuous), 'no plan in the budget: ~p', [Plan3])
+    ;   Action = noop,
+        Plan = Plan4,
+        debug(cpop(continuous), 'no plan in the budget: ~p', [Plan4])
     ).
 
 %!  continuouspop_cycle(+Percepts, +Context, +Plan0, +DB, -Plan, -Action,
@@ -429,61 +437,80 @@ ordering_of(N, A < B) :-
     ;   B == N
     ).
 
-%!  solve_open_preconditions(+Plan0, +DB, -Plan) is semidet.
-%!  solve_open_preconditions(+Plan0, +DB, -Plan, +Options) is semidet.
+%!  solve_open_preconditions(+Plan0, +DB, -Plan, -Outcome) is det.
+%!  solve_open_preconditions(+Plan0, +DB, -Plan, -Outcome, +Options) is det.
 %
-%   Plan is a complete plan of at most DB steps from the current beliefs:
-%   Plan0 completed (the repair) or, failing that, a plan of Plan0's
-%   goals made afresh (the fallback, with the portfolio of
-%   continuouspop_init/2).  The search has the budget of
-%   continuouspop_init/2 or of Options (max_nodes(N), time_limit(S),
-%   portfolio(Strategies)); the repair at most half of it, first.
-%   Fails if neither finds a plan in the budget; a search that ran out
-%   of budget is suspended, and resumed by the next call on the same
-%   beliefs and the same Plan0 (see the module header).
+%   Step 4.  Outcome is `planned` and Plan a complete plan of at most DB
+%   steps from the current beliefs: Plan0 completed (the repair) or,
+%   failing that, a plan of Plan0's goals made afresh (the fallback,
+%   with the portfolio of continuouspop_init/2).  Or Outcome is `replan`
+%   and Plan is Plan0: neither found a plan in the budget, and the
+%   searches that ran out of it are suspended, to be resumed by the next
+%   call on the same beliefs and the same Plan0 (see the module header).
+%   The budget is that of continuouspop_init/2 or of Options
+%   (max_nodes(N), time_limit(S), portfolio(Strategies)); the repair has
+%   at most half of it, first.  The time limit bounds the whole call,
+%   setting the searches up included.
+%
+%   This is det, not a failure for `replan`, because what a call
+%   suspends is not copied: failing would undo it.
 
-solve_open_preconditions(Plan0, DB, Plan) :-
+solve_open_preconditions(Plan0, DB, Plan, Outcome) :-
     setting_value(search_options, Options),
-    solve_open_preconditions(Plan0, DB, Plan, Options).
+    solve_open_preconditions(Plan0, DB, Plan, Outcome, Options).
 
-solve_open_preconditions(Plan0, DB, Plan, Options) :-
+solve_open_preconditions(Plan0, DB, Plan, Outcome, Options) :-
     setting_value(domain, Domain),
     Plan0 = plan(As, _, _, _, _),
     length(As, NA),
     (   NA =< DB,
         complete_plan(Domain, Plan0)
     ->  forget_searches,
-        Plan = Plan0
+        Plan = Plan0,
+        Outcome = planned
     ;   option(max_nodes(MaxNodes), Options, inf),
         option(time_limit(Seconds), Options, inf),
         option(portfolio(Portfolio), Options, [[]]),
+        get_time(T0),
+        deadline(T0, Seconds, Deadline),
         current_state(State0),
         msort(State0, State),
-        get_time(T0),
         (   As == []
         ->  forget_search(repair),
-            search_piece(fallback, Plan0, State, DB, Portfolio, budget(MaxNodes, Seconds),
+            search_piece(fallback, Plan0, State, DB, Portfolio, budget(MaxNodes, Deadline),
                          new, Result, _)
         ;   half(MaxNodes, RepairNodes),
             half(Seconds, RepairSeconds),
-            search_piece(repair, Plan0, State, DB, [[]], budget(RepairNodes, RepairSeconds),
+            deadline(T0, RepairSeconds, RepairDeadline),
+            search_piece(repair, Plan0, State, DB, [[]], budget(RepairNodes, RepairDeadline),
                          new, Result0, Repair),
             (   Result0 = plan(_, _)
             ->  forget_search(fallback),
                 Result = Result0
             ;   Result0 = no_plan(_, stats(Used, _, _)),
                 rest(MaxNodes, Used, FallbackNodes),
-                get_time(T1),
-                rest(Seconds, T1 - T0, FallbackSeconds),
                 plan_goals(Plan0, Goals),
                 initial_plan(Goals, Fresh),
                 search_piece(fallback, Fresh, State, DB, Portfolio,
-                             budget(FallbackNodes, FallbackSeconds), from(Repair), Result, _)
+                             budget(FallbackNodes, Deadline), from(Repair), Result, _)
             )
         ),
         debug(cpop(continuous), 'solve_open_preconditions: ~p', [Result]),
-        Result = plan(Plan, _)
+        (   Result = plan(Plan, _)
+        ->  Outcome = planned
+        ;   Plan = Plan0,
+            Outcome = replan
+        )
     ).
+
+%!  solve_open_preconditions(+Plan0, +DB, -Plan) is semidet.
+%
+%   As solve_open_preconditions/4 with Outcome `planned`, for a step
+%   taken by hand; fails for `replan` (and then nothing stays
+%   suspended).
+
+solve_open_preconditions(Plan0, DB, Plan) :-
+    solve_open_preconditions(Plan0, DB, Plan, planned).
 
 half(inf, inf) :-
     !.
@@ -498,46 +525,104 @@ rest(inf, _, inf) :-
 rest(Budget, Used, Rest) :-
     Rest is max(0, Budget - Used).
 
+deadline(_, inf, inf) :-
+    !.
+deadline(T0, Seconds, Deadline) :-
+    Deadline is T0 + Seconds.
+
+%   The seconds from now to Deadline, none if it has passed: a search
+%   piece then expands one plan (pop_search_resume/4), so a search
+%   always goes on.
+seconds_left(inf, inf) :-
+    !.
+seconds_left(Deadline, Seconds) :-
+    get_time(Now),
+    Seconds is max(0, Deadline - Now).
+
 %   One piece of the search Role (repair or fallback) for a completion
-%   of Plan0: the suspended one resumed if it searches the same, else a
-%   new one (`from(Search0)`: sharing the context of Search0, a search
-%   from the same state).  Result as pop_search/5, but for the nodes of
-%   this piece only: no_plan(Why, stats(Expanded, Generated, Seconds))
-%   when nothing was found, Why `exhausted` (none within the depth
-%   bound) or the budget that ran out.  Search is the search after the
-%   piece.
+%   of Plan0, within budget(MaxNodes, Deadline), Deadline a time stamp
+%   that bounds setting the search up too: the suspended one resumed if
+%   it searches the same, else a new one (`from(Search0)`: sharing the
+%   context of Search0, a search from the same state).  Result as
+%   pop_search/5, but for the nodes of this piece only: no_plan(Why,
+%   stats(Expanded, Generated, Seconds)) when nothing was found, Why
+%   `exhausted` (none within the depth bound) or the budget that ran
+%   out.  Search is the search after the piece.  A search that found no
+%   plan is kept: paused, to go on; exhausted, so that the next cycle on
+%   the same key does not search that space again and the fallback has
+%   the whole budget.
 search_piece(Role, Plan0, State, DB, Portfolio, Budget, From, Result, Search) :-
     Key = key(State, Plan0, DB, Portfolio),
-    Options = [depth(DB), portfolio(Portfolio)],
-    (   retract(suspended(Role, Key0, Search0, Before)),
-        Key0 =@= Key
-    ->  true
-    ;   From = from(Shared)
-    ->  pop_search_restart(Shared, Plan0, Options, Search0),
-        Before = 0
-    ;   setting_value(domain, Domain),
-        pop_search_start(Domain, State, Plan0, Options, Search0),
-        Before = 0
-    ),
-    pop_search_resume(Search0, Budget, Result0, Search),
+    (   take_suspended(Role, Key, Kind, Search0, Expanded)
+    ->  (   Kind == paused
+        ->  resume_piece(Role, Key, Search0, Expanded, Budget, Result, Search)
+        ;   suspend(Role, Key, no_plan, Search0, Expanded),
+            Result = no_plan(exhausted, stats(0, 0, 0)),
+            Search = Search0
+        )
+    ;   Options = [depth(DB), portfolio(Portfolio)],
+        (   From = from(Shared)
+        ->  pop_search_restart(Shared, Plan0, Options, Search0)
+        ;   setting_value(domain, Domain),
+            pop_search_start(Domain, State, Plan0, Options, Search0)
+        ),
+        resume_piece(Role, Key, Search0, 0, Budget, Result, Search)
+    ).
+
+%   Search0, of Before expansions so far, goes on within Budget; unless
+%   it found a plan, it is suspended (a search exhausted within the
+%   depth bound is kept too, for pop_search_resume/4 would search its
+%   last piece again).
+resume_piece(Role, Key, Search0, Before, budget(MaxNodes, Deadline), Result, Search) :-
+    seconds_left(Deadline, Seconds),
+    pop_search_resume(Search0, budget(MaxNodes, Seconds), Result0, Search),
     Result0 =.. [Kind, What, stats(E, G, S)],
     Used is E - Before,
-    (   Kind == paused
-    ->  assertz(suspended(Role, Key, Search, E)),
+    (   Kind == plan
+    ->  Result = plan(What, stats(Used, G, S))
+    ;   suspend(Role, Key, Kind, Search, E),
         Result = no_plan(What, stats(Used, G, S))
-    ;   Result =.. [Kind, What, stats(Used, G, S)]
+    ).
+
+suspend(Role, Key, Kind, Search, Expanded) :-
+    suspended_searches(Suspended),
+    copy_term(Key, Key1),               % the caller's plan may share its variables
+    b_setval(cpop_suspended,
+             [suspended(Role, Key1, Kind, Search, Expanded, live(true))|Suspended]).
+
+suspended_searches(Suspended) :-
+    (   nb_current(cpop_suspended, Suspended0)
+    ->  Suspended = Suspended0
+    ;   Suspended = []
+    ).
+
+%   The suspended search of Role, if it searches Key and is live, taken
+%   out of the suspended ones and marked used; a search of Role for
+%   another key is dropped.
+take_suspended(Role, Key, Kind, Search, Expanded) :-
+    suspended_searches(Suspended0),
+    (   select(suspended(Role, Key0, Kind0, Search0, Expanded0, Live), Suspended0, Suspended)
+    ->  b_setval(cpop_suspended, Suspended),
+        Key0 =@= Key,
+        Live = live(true),
+        nb_setarg(1, Live, used),
+        Kind = Kind0,
+        Search = Search0,
+        Expanded = Expanded0
     ).
 
 forget_searches :-
-    retractall(suspended(_, _, _, _)).
+    b_setval(cpop_suspended, []).
 
 forget_search(Role) :-
-    retractall(suspended(Role, _, _, _)).
+    suspended_searches(Suspended0),
+    exclude([suspended(R, _, _, _, _, _)]>>(R == Role), Suspended0, Suspended),
+    b_setval(cpop_suspended, Suspended).
 
-%   A search of step 4 is suspended.
+%   A search of step 4 is suspended, not at its end.
 searching :-
-    suspended(_, _, _, _),
-    !.
+    suspended_searches(Suspended),
+    memberchk(suspended(_, _, paused, _, _, _), Suspended).
 
 %!  unexecuted_action(+Plan0, -Plan, -Action) is det.
 %

@@ -392,4 +392,47 @@ test(a_plan_kept_while_the_search_runs) :-
     plan_goals(P2, Goals),
     assertion(msort(Goals, [on(a, b), on(b, c)])).
 
+%   Steps 1-3 of remove_flaw/5 on Plan0 and the beliefs: the plan
+%   solve_open_preconditions/4 is given.
+repaired_steps(Plan0, Plan) :-
+    add_new_goals(Plan0, Plan1),
+    remove_unsupported_links(Plan1, Plan2),
+    remove_redundant_actions(Plan2, Plan).
+
+%   The expansions of an uninterrupted search for a completion of Plan.
+expansions(State, Plan, DB, Kind, E) :-
+    msort(State, Sorted),
+    pop_search(blocks, Sorted, Plan, Result, [depth(DB)]),
+    Result =.. [Kind, _, stats(E, _, _)].
+
+test(an_exhausted_repair_is_not_searched_again) :-
+    tower_started(P1),
+    % a was put on d: move(a, table, b) has no repair of one step, and
+    % the repair's space is exhausted in the first cycle; from then on
+    % the fresh plan's search has the cycle's whole budget, two nodes
+    State = [on(a, d), on(b, c), on(c, table), on(d, table), clear(a), clear(b)],
+    continuouspop_init(blocks, [max_nodes(2)]),
+    update_effects(State),
+    repaired_steps(P1, P2),
+    expansions(State, P2, 1, no_plan, Repair),
+    assertion(Repair =:= 1),
+    plan_goals(P2, Goals),
+    initial_plan(Goals, Fresh),
+    expansions(State, Fresh, 1, plan, Fallback),
+    cycles_until_planned(P1, 1, 20, Action, Cycles),
+    assertion(Action == move(a, d, b)),
+    assertion(Cycles =:= 1 + ceiling((Fallback - 1) / 2)).
+
+test(a_cycle_without_a_plan_keeps_the_plan) :-
+    tower_started(P1),
+    State = [on(a, table), on(b, c), on(c, table), on(d, b), clear(a), clear(d)],
+    continuouspop_init(blocks, [max_nodes(1)]),
+    update_effects(State),
+    repaired_steps(P1, P2),
+    solve_open_preconditions(P2, 4, P3, Outcome),
+    assertion(Outcome == replan),
+    assertion(P3 == P2),
+    % solve_open_preconditions/3 is the same step, failing for replan
+    assertion(\+ solve_open_preconditions(P2, 4, _)).
+
 :- end_tests(continuouspop_search).
