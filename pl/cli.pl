@@ -72,10 +72,11 @@ The search strategy of `plan` (pop.pl's options): `--weight W` (f = g +
 W*h, W >= 1), `--heuristic` (`add`, or `addr`: an open condition an
 existing step can supply costs nothing) and `--flaw-order` (`lcfr`, or
 `zlifo`: a forced flaw first, else the newest).  With none of the three,
-a Prolog domain is planned with pop.pl's defaults (A* with h_add and
-LCFR), and a PDDL task with pop:pddl_search_options/1, a portfolio of
-strategies taking turns (bench/results/search.md says why).  Giving any
-of the three plans with that one strategy.
+a Prolog domain is planned with a portfolio of strategies taking turns:
+pop.pl's default (A* with h_add and LCFR) first, then ZLIFO, then
+h_FF (task_portfolio/2 says why); and a PDDL task with
+pop:pddl_search_options/1, a portfolio too (bench/results/search.md
+says why).  Giving any of the three plans with that one strategy.
 
 The command is built from four predicates that each domain source
 (Prolog modules, PDDL files) answers with clauses of its own:
@@ -177,9 +178,10 @@ cpop_plan:opt_help(help(usage),
 cpop_plan:opt_help(help(footer),
                    [ nl, "Exit status 0 with a plan, 1 with none, 2 for bad input."-[], nl,
                      "With none of --weight, --heuristic and --flaw-order, a Prolog domain is \c
-                      planned with A*"-[], nl,
-                     "over h_add and LCFR, a PDDL task with pop.pl's PDDL portfolio \c
-                      (pddl_search_options/1)."-[], nl
+                      planned with"-[], nl,
+                     "strategies taking turns (A* over h_add and LCFR, ZLIFO, h_FF), a PDDL \c
+                      task"-[], nl,
+                     "with pop.pl's PDDL portfolio (pddl_search_options/1)."-[], nl
                    ]).
 
 cpop_plan:opt_type(domain, domain, atom).
@@ -479,9 +481,8 @@ search_limits(Options, Limits) :-
 %!  search_strategy(+Options, +Task, -SearchOptions) is det.
 %
 %   The pop_search/5 options for --weight, --heuristic and --flaw-order,
-%   or, with none of them, the task's default: pop.pl's own for a Prolog
-%   domain (the plans the tests and the team rely on), a portfolio for a
-%   PDDL task.
+%   or, with none of them, the task's default, a portfolio
+%   (task_portfolio/2).
 %
 %   @error cpop_usage(Message) for a weight below 1.
 
@@ -517,13 +518,19 @@ task_search_options(task(prolog, _, _, _), [portfolio(Portfolio)]) :-
 %
 %   The strategies `plan` searches with by default, and the agent's
 %   fallback: for a PDDL task those of pop:pddl_search_options/1; for a
-%   Prolog domain pop.pl's default alone (the plans the tests and the
-%   team rely on).
+%   Prolog domain pop.pl's default (A*, h_add, LCFR), then ZLIFO, then
+%   h_FF, each for pop.pl's slice of 2000 plans generated a turn.  The
+%   default goes first, so a plan it finds within its first turn (the
+%   plans of the tests and the README) is the plan it finds alone.  The
+%   other two are there for the random blocks worlds of
+%   bench/bench_agent.py: of its twenty (seeds 1900-09 and 2100-09) the
+%   default alone plans 13 within 3,000 expansions, ZLIFO 16, h_FF 14,
+%   the three in turns 18, in at most 1,419 (bench/results/agent-2.md).
 
 task_portfolio(task(pddl, _, _, _), Portfolio) :-
     pddl_search_options(Options),
     memberchk(portfolio(Portfolio), Options).
-task_portfolio(task(prolog, _, _, _), [[]]).
+task_portfolio(task(prolog, _, _, _), [[], [flaw_order(zlifo)], [heuristic(ff)]]).
 
 %   The agent's cycle: of the 0.2 s a reply may take (the target of
 %   bench/bench_agent.py, p99), 0.1 s for the search leaves room for
