@@ -10,7 +10,7 @@
               [plan_steps/2, pop_search/5, pop_search_start/5, pop_search_resume/4, initial_plan/2]).
 :- use_module(cpop(domains/blocks), []).
 :- use_module(library(plunit)).
-:- use_module(library(lists), [member/2]).
+:- use_module(library(lists), [member/2, append/3]).
 
 % a chain: first supplies p, second needs p and supplies g
 cp_chain:preconditions(first, []).
@@ -18,6 +18,29 @@ cp_chain:preconditions(second, [p]).
 cp_chain:achieves(first, p).
 cp_chain:achieves(second, g).
 cp_chain:deletes(second, none).
+
+% the blocks world, each move proving a test, tick/3 (once for each
+% ground move, pop.pl memoises it), which throws once its fuse (a
+% global variable, a count of proofs) has burnt down
+cp_flaky:preconditions(A, Ps) :-
+    blocks:preconditions(A, Ps0),
+    A = move(B, From, To),
+    append(Ps0, [tick(B, From, To)], Ps).
+cp_flaky:achieves(A, E) :-
+    blocks:achieves(A, E).
+cp_flaky:deletes(A, E) :-
+    blocks:deletes(A, E).
+cp_flaky:tick(_, _, _) :-
+    (   nb_current(cp_flaky_fuse, N),
+        integer(N)
+    ->  (   N =< 0
+        ->  nb_setval(cp_flaky_fuse, off),
+            throw(cp_flaky_fuse)
+        ;   N1 is N - 1,
+            nb_setval(cp_flaky_fuse, N1)
+        )
+    ;   true
+    ).
 
 table_state([on(a, table), on(b, table), on(c, table), on(d, table),
              clear(a), clear(b), clear(c), clear(d)]).
@@ -422,6 +445,29 @@ test(an_exhausted_repair_is_not_searched_again) :-
     cycles_until_planned(P1, 1, 20, Action, Cycles),
     assertion(Action == move(a, d, b)),
     assertion(Cycles =:= 1 + ceiling((Fallback - 1) / 2)).
+
+test(a_search_left_by_an_exception_starts_again,
+     [ cleanup(nb_setval(cp_flaky_fuse, off))
+     ]) :-
+    five_blocks(S, G),
+    initial_plan(G, P0),
+    msort(S, Sorted),
+    nb_setval(cp_flaky_fuse, off),
+    pop_search(cp_flaky, Sorted, P0, plan(Plan, stats(E, _, _)), [depth(12)]),
+    plan_steps(Plan, [First|_]),
+    continuouspop_init(cp_flaky, [goals(G), max_nodes(10)]),
+    update_effects(S),
+    empty_plan(Empty),
+    remove_flaw(Empty, 12, P1, noop, replan),
+    % the second cycle throws in the middle of its piece, after some of
+    % its plans have joined the set of plans seen; the search is not
+    % resumed from the state the first cycle left, it starts again
+    nb_setval(cp_flaky_fuse, 5),
+    catch(remove_flaw(P1, 12, _, _, _), cp_flaky_fuse, true),
+    assertion(nb_getval(cp_flaky_fuse, off)),
+    cycles_until_planned(P1, 12, 100, Action, Cycles),
+    assertion(Action == First),
+    assertion(Cycles =:= ceiling(E / 10)).
 
 test(a_cycle_without_a_plan_keeps_the_plan) :-
     tower_started(P1),
