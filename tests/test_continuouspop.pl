@@ -358,13 +358,20 @@ test(resumed_search_expands_as_one_search) :-
                       ))
            )).
 
-test(cycles_resume_the_search) :-
+%   The five blocks in Domain: the expansions of one uninterrupted
+%   search and its plan's first step, and the planner set up for them
+%   with ten expansions a cycle.
+five_blocks_planner(Domain, E, First) :-
     five_blocks(S, G),
     initial_plan(G, P0),
-    pop_search(blocks, S, P0, plan(Plan, stats(E, _, _)), [depth(12)]),
+    msort(S, Sorted),
+    pop_search(Domain, Sorted, P0, plan(Plan, stats(E, _, _)), [depth(12)]),
     plan_steps(Plan, [First|_]),
-    continuouspop_init(blocks, [goals(G), max_nodes(10)]),
-    update_effects(S),
+    continuouspop_init(Domain, [goals(G), max_nodes(10)]),
+    update_effects(S).
+
+test(cycles_resume_the_search) :-
+    five_blocks_planner(blocks, E, First),
     empty_plan(Empty),
     cycles_until_planned(Empty, 12, 100, Action, Cycles),
     assertion(Cycles =:= ceiling(E / 10)),
@@ -449,14 +456,8 @@ test(an_exhausted_repair_is_not_searched_again) :-
 test(a_search_left_by_an_exception_starts_again,
      [ cleanup(nb_setval(cp_flaky_fuse, off))
      ]) :-
-    five_blocks(S, G),
-    initial_plan(G, P0),
-    msort(S, Sorted),
     nb_setval(cp_flaky_fuse, off),
-    pop_search(cp_flaky, Sorted, P0, plan(Plan, stats(E, _, _)), [depth(12)]),
-    plan_steps(Plan, [First|_]),
-    continuouspop_init(cp_flaky, [goals(G), max_nodes(10)]),
-    update_effects(S),
+    five_blocks_planner(cp_flaky, E, First),
     empty_plan(Empty),
     remove_flaw(Empty, 12, P1, noop, replan),
     % the second cycle throws in the middle of its piece, after some of
