@@ -28,10 +28,13 @@ perceptions.  For every configuration it reports:
 
 Targets (issue 14): 100 % of goals on 5 blocks, p99 <= 200 ms, noop run
 <= 2.  `--cpop PATH` runs another checkout's bin/cpop (say a baseline
-commit) on the same seeds.
+commit) on the same seeds; `--log FILE` writes every episode, one JSON
+line each: its seed, start and goal, and for every perception the
+goal atoms missing, someone else's move, the reply, its wall and CPU
+milliseconds, whether a noop had a plan, and where a slip put the block.
 
     .venv/bin/python bench/bench_agent.py [--episodes N] [--blocks 5 7]
-        [--domains prolog pddl] [--cpop PATH]
+        [--domains prolog pddl] [--cpop PATH] [--log FILE]
 """
 
 from __future__ import annotations
