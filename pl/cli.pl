@@ -255,9 +255,9 @@ cpop_agent:opt_help(depth, "the depth bound of a repair (default 12)").
 cpop_agent:opt_type(cycle_time, cycle_time, number|oneof([none])).
 cpop_agent:opt_type(time_limit, cycle_time, number|oneof([none])).
 cpop_agent:opt_meta(cycle_time, 'S').
-cpop_agent:opt_help(cycle_time, "the seconds a cycle searches at most (default 0.1; none: no \c
-                                 bound), the search resumed next cycle while the state and \c
-                                 goals stay the same").
+cpop_agent:opt_help(cycle_time, "the seconds a cycle searches at most, setting the search up \c
+                                 included (default 0.1; none: no bound), the search resumed \c
+                                 next cycle while the state and goals stay the same").
 
 cpop_agent:opt_type(max_nodes, max_nodes, nonneg).
 cpop_agent:opt_meta(max_nodes, 'N').
