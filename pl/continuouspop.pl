@@ -46,7 +46,7 @@ in this order:
      extended to Start; an action that then supplies nothing is dropped;
      repeated until nothing changes (dropping one action can leave those
      that supplied it with nothing);
-  4. solve_open_preconditions/3: pop.pl's search completes the plan
+  4. solve_open_preconditions/4: pop.pl's search completes the plan
      within the depth bound, or, when that repair does not succeed in
      its share of the cycle's budget, plans the plan's goals afresh with
      the planner's portfolio (the fallback);
@@ -553,7 +553,8 @@ seconds_left(Deadline, Seconds) :-
 %   the whole budget.
 search_piece(Role, Plan0, State, DB, Portfolio, Budget, From, Result, Search) :-
     Key = key(State, Plan0, DB, Portfolio),
-    (   take_suspended(Role, Key, Kind, Search0, Expanded)
+    take_suspended(Role, Key, Taken),
+    (   Taken = taken(Kind, Search0, Expanded)
     ->  (   Kind == paused
         ->  resume_piece(Role, Key, Search0, Expanded, Budget, Result, Search)
         ;   suspend(Role, Key, no_plan, Search0, Expanded),
@@ -596,19 +597,21 @@ suspended_searches(Suspended) :-
     ;   Suspended = []
     ).
 
-%   The suspended search of Role, if it searches Key and is live, taken
-%   out of the suspended ones and marked used; a search of Role for
-%   another key is dropped.
-take_suspended(Role, Key, Kind, Search, Expanded) :-
+%   Taken is taken(Kind, Search, Expanded), the suspended search of
+%   Role if it searches Key and is live, marked used, or `none`.  Either
+%   way Role's searches leave the suspended ones (one for another key is
+%   dropped, so it does not stay on the stacks).  Det: a failure here
+%   would undo the dropping.
+take_suspended(Role, Key, Taken) :-
     suspended_searches(Suspended0),
-    (   select(suspended(Role, Key0, Kind0, Search0, Expanded0, Live), Suspended0, Suspended)
-    ->  b_setval(cpop_suspended, Suspended),
+    partition(of_role(Role), Suspended0, Mine, Others),
+    b_setval(cpop_suspended, Others),
+    (   member(suspended(_, Key0, Kind, Search, Expanded, Live), Mine),
         Key0 =@= Key,
-        Live = live(true),
-        nb_setarg(1, Live, used),
-        Kind = Kind0,
-        Search = Search0,
-        Expanded = Expanded0
+        Live = live(true)
+    ->  nb_setarg(1, Live, used),
+        Taken = taken(Kind, Search, Expanded)
+    ;   Taken = none
     ).
 
 forget_searches :-
@@ -616,8 +619,11 @@ forget_searches :-
 
 forget_search(Role) :-
     suspended_searches(Suspended0),
-    exclude([suspended(R, _, _, _, _, _)]>>(R == Role), Suspended0, Suspended),
+    exclude(of_role(Role), Suspended0, Suspended),
     b_setval(cpop_suspended, Suspended).
+
+of_role(Role, suspended(R, _, _, _, _, _)) :-
+    R == Role.
 
 %   A search of step 4 is suspended, not at its end.
 searching :-
