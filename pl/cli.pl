@@ -530,7 +530,8 @@ task_search_options(task(prolog, _, _, _), [portfolio(Portfolio)]) :-
 task_portfolio(task(pddl, _, _, _), Portfolio) :-
     pddl_search_options(Options),
     memberchk(portfolio(Portfolio), Options).
-task_portfolio(task(prolog, _, _, _), [[], [flaw_order(zlifo)], [heuristic(ff)]]).
+task_portfolio(task(prolog, _, _, _),
+               [[search(forward), slice(100000)], [], [flaw_order(zlifo)], [heuristic(ff)]]).
 
 %   The agent's cycle: of the 0.2 s a reply may take (the target of
 %   bench/bench_agent.py, p99), 0.1 s for the search leaves room for
