@@ -73,7 +73,7 @@ W*h, W >= 1), `--heuristic` (`add`, or `addr`: an open condition an
 existing step can supply costs nothing) and `--flaw-order` (`lcfr`, or
 `zlifo`: a forced flaw first, else the newest).  With none of the three,
 a Prolog domain is planned with a portfolio of strategies taking turns:
-pop.pl's default (A* with h_add and LCFR) first, then ZLIFO, then
+forward chaining, pop.pl's default (A* with h_add and LCFR), ZLIFO,
 h_FF (task_portfolio/2 says why); and a PDDL task with
 pop:pddl_search_options/1, a portfolio too (bench/results/search.md
 says why).  Giving any of the three plans with that one strategy.
@@ -179,9 +179,9 @@ cpop_plan:opt_help(help(footer),
                    [ nl, "Exit status 0 with a plan, 1 with none, 2 for bad input."-[], nl,
                      "With none of --weight, --heuristic and --flaw-order, a Prolog domain is \c
                       planned with"-[], nl,
-                     "strategies taking turns (A* over h_add and LCFR, ZLIFO, h_FF), a PDDL \c
-                      task"-[], nl,
-                     "with pop.pl's PDDL portfolio (pddl_search_options/1)."-[], nl
+                     "strategies taking turns (forward chaining, A* over h_add and LCFR, ZLIFO, \c
+                      h_FF),"-[], nl,
+                     "a PDDL task with pop.pl's PDDL portfolio (pddl_search_options/1)."-[], nl
                    ]).
 
 cpop_plan:opt_type(domain, domain, atom).
@@ -518,14 +518,14 @@ task_search_options(task(prolog, _, _, _), [portfolio(Portfolio)]) :-
 %
 %   The strategies `plan` searches with by default, and the agent's
 %   fallback: for a PDDL task those of pop:pddl_search_options/1; for a
-%   Prolog domain pop.pl's default (A*, h_add, LCFR), then ZLIFO, then
-%   h_FF, each for pop.pl's slice of 2000 plans generated a turn.  The
-%   default goes first, so a plan it finds within its first turn (the
-%   plans of the tests and the README) is the plan it finds alone.  The
-%   other two are there for the random blocks worlds of
-%   bench/bench_agent.py: of its twenty (seeds 1900-09 and 2100-09) the
-%   default alone plans 13 within 3,000 expansions, ZLIFO 16, h_FF 14,
-%   the three in turns 18, in at most 1,419 (bench/results/agent-2.md).
+%   Prolog domain, as there, forward chaining first (search(forward),
+%   turns of 100,000 plans generated; it applies to a plan without
+%   steps, the agent's fallback, and is left out of a repair), then
+%   pop.pl's default (A*, h_add, LCFR), ZLIFO and h_FF, turns of 2,000.
+%   On the twenty random blocks worlds of bench/bench_agent.py (seeds
+%   1900-09 and 2100-09) the default alone plans 13 within 3,000
+%   expansions, ZLIFO 16, h_FF 14, the three in turns 18, forward
+%   chaining all 20 in at most 23 (bench/results/agent-2.md).
 
 task_portfolio(task(pddl, _, _, _), Portfolio) :-
     pddl_search_options(Options),
