@@ -10,7 +10,7 @@
               [plan_steps/2, pop_search/5, pop_search_start/5, pop_search_resume/4, initial_plan/2]).
 :- use_module(cpop(domains/blocks), []).
 :- use_module(library(plunit)).
-:- use_module(library(lists), [member/2]).
+:- use_module(library(lists), [member/2, append/3]).
 
 % a chain: first supplies p, second needs p and supplies g
 cp_chain:preconditions(first, []).
@@ -18,6 +18,29 @@ cp_chain:preconditions(second, [p]).
 cp_chain:achieves(first, p).
 cp_chain:achieves(second, g).
 cp_chain:deletes(second, none).
+
+% the blocks world, each move proving a test, tick/3 (once for each
+% ground move, pop.pl memoises it), which throws once its fuse (a
+% global variable, a count of proofs) has burnt down
+cp_flaky:preconditions(A, Ps) :-
+    blocks:preconditions(A, Ps0),
+    A = move(B, From, To),
+    append(Ps0, [tick(B, From, To)], Ps).
+cp_flaky:achieves(A, E) :-
+    blocks:achieves(A, E).
+cp_flaky:deletes(A, E) :-
+    blocks:deletes(A, E).
+cp_flaky:tick(_, _, _) :-
+    (   nb_current(cp_flaky_fuse, N),
+        integer(N)
+    ->  (   N =< 0
+        ->  nb_setval(cp_flaky_fuse, off),
+            throw(cp_flaky_fuse)
+        ;   N1 is N - 1,
+            nb_setval(cp_flaky_fuse, N1)
+        )
+    ;   true
+    ).
 
 table_state([on(a, table), on(b, table), on(c, table), on(d, table),
              clear(a), clear(b), clear(c), clear(d)]).
@@ -335,13 +358,20 @@ test(resumed_search_expands_as_one_search) :-
                       ))
            )).
 
-test(cycles_resume_the_search) :-
+%   The five blocks in Domain: the expansions of one uninterrupted
+%   search and its plan's first step, and the planner set up for them
+%   with ten expansions a cycle.
+five_blocks_planner(Domain, E, First) :-
     five_blocks(S, G),
     initial_plan(G, P0),
-    pop_search(blocks, S, P0, plan(Plan, stats(E, _, _)), [depth(12)]),
+    msort(S, Sorted),
+    pop_search(Domain, Sorted, P0, plan(Plan, stats(E, _, _)), [depth(12)]),
     plan_steps(Plan, [First|_]),
-    continuouspop_init(blocks, [goals(G), max_nodes(10)]),
-    update_effects(S),
+    continuouspop_init(Domain, [goals(G), max_nodes(10)]),
+    update_effects(S).
+
+test(cycles_resume_the_search) :-
+    five_blocks_planner(blocks, E, First),
     empty_plan(Empty),
     cycles_until_planned(Empty, 12, 100, Action, Cycles),
     assertion(Cycles =:= ceiling(E / 10)),
@@ -391,5 +421,65 @@ test(a_plan_kept_while_the_search_runs) :-
     assertion(steps(P2, [move(a, table, b)])),
     plan_goals(P2, Goals),
     assertion(msort(Goals, [on(a, b), on(b, c)])).
+
+%   Steps 1-3 of remove_flaw/5 on Plan0 and the beliefs: the plan
+%   solve_open_preconditions/4 is given.
+repaired_steps(Plan0, Plan) :-
+    add_new_goals(Plan0, Plan1),
+    remove_unsupported_links(Plan1, Plan2),
+    remove_redundant_actions(Plan2, Plan).
+
+%   The expansions of an uninterrupted search for a completion of Plan.
+expansions(State, Plan, DB, Kind, E) :-
+    msort(State, Sorted),
+    pop_search(blocks, Sorted, Plan, Result, [depth(DB)]),
+    Result =.. [Kind, _, stats(E, _, _)].
+
+test(an_exhausted_repair_is_not_searched_again) :-
+    tower_started(P1),
+    % a was put on d: move(a, table, b) has no repair of one step, and
+    % the repair's space is exhausted in the first cycle; from then on
+    % the fresh plan's search has the cycle's whole budget, two nodes
+    State = [on(a, d), on(b, c), on(c, table), on(d, table), clear(a), clear(b)],
+    continuouspop_init(blocks, [max_nodes(2)]),
+    update_effects(State),
+    repaired_steps(P1, P2),
+    expansions(State, P2, 1, no_plan, Repair),
+    assertion(Repair =:= 1),
+    plan_goals(P2, Goals),
+    initial_plan(Goals, Fresh),
+    expansions(State, Fresh, 1, plan, Fallback),
+    cycles_until_planned(P1, 1, 20, Action, Cycles),
+    assertion(Action == move(a, d, b)),
+    assertion(Cycles =:= 1 + ceiling((Fallback - 1) / 2)).
+
+test(a_search_left_by_an_exception_starts_again,
+     [ cleanup(nb_setval(cp_flaky_fuse, off))
+     ]) :-
+    nb_setval(cp_flaky_fuse, off),
+    five_blocks_planner(cp_flaky, E, First),
+    empty_plan(Empty),
+    remove_flaw(Empty, 12, P1, noop, replan),
+    % the second cycle throws in the middle of its piece, after some of
+    % its plans have joined the set of plans seen; the search is not
+    % resumed from the state the first cycle left, it starts again
+    nb_setval(cp_flaky_fuse, 5),
+    catch(remove_flaw(P1, 12, _, _, _), cp_flaky_fuse, true),
+    assertion(nb_getval(cp_flaky_fuse, off)),
+    cycles_until_planned(P1, 12, 100, Action, Cycles),
+    assertion(Action == First),
+    assertion(Cycles =:= ceiling(E / 10)).
+
+test(a_cycle_without_a_plan_keeps_the_plan) :-
+    tower_started(P1),
+    State = [on(a, table), on(b, c), on(c, table), on(d, b), clear(a), clear(d)],
+    continuouspop_init(blocks, [max_nodes(1)]),
+    update_effects(State),
+    repaired_steps(P1, P2),
+    solve_open_preconditions(P2, 4, P3, Outcome),
+    assertion(Outcome == replan),
+    assertion(P3 == P2),
+    % solve_open_preconditions/3 is the same step, failing for replan
+    assertion(\+ solve_open_preconditions(P2, 4, _)).
 
 :- end_tests(continuouspop_search).
