@@ -12,6 +12,7 @@ window), which know nothing of sockets.
 from __future__ import annotations
 
 import ipaddress
+import itertools
 import json
 import logging
 import shutil
@@ -36,6 +37,11 @@ from .zmqfast import EVENTS, POLLIN, SNDMORE
 from .zmqfast import get as _get, recv as _recv, send as _send
 
 log = logging.getLogger(__name__)
+
+# Each server's inproc:// name for its built-in teams is new: libzmq
+# releases a closed socket's name some time after close(), and a server
+# made at the address (id()) of an earlier one could find it still bound.
+_INPROC_NAMES = itertools.count()
 
 DISCONNECT_BYTES = 16 * 1024 * 1024
 OBSERVER_FIELD_EVERY = 60          # frames: once a second of sim time
@@ -201,7 +207,7 @@ class Server:
             # is a DEALER of this context, connected over inproc:// (no
             # I/O thread, no other process to wake), and answers a frame
             # as soon as it is sent. Same protocol, same checks.
-            self.builtin_endpoint = f"inproc://soccersim-teams-{id(self):x}"
+            self.builtin_endpoint = f"inproc://soccersim-teams-{next(_INPROC_NAMES)}"
             self.router.bind(self.builtin_endpoint)
         elif wants_builtin and self.config.builtin_transport == "ipc":
             # The built-in teams are our own children on this machine: a

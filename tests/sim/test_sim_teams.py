@@ -4,6 +4,7 @@ leaves on the end frame or when its side is taken."""
 
 from __future__ import annotations
 
+import itertools
 import json
 
 import pytest
@@ -13,6 +14,11 @@ from soccersim.field import MIDDLE
 from soccersim.match import Match
 from soccersim.teams import TeamClient, chase
 
+# Each fixture's endpoint is new: a closed socket's inproc:// name is
+# released by libzmq's reaper thread some time after close(), and a new
+# socket at the same address (id()) could find it still bound.
+ENDPOINTS = itertools.count()
+
 
 @pytest.fixture
 def router():
@@ -21,7 +27,7 @@ def router():
     context = zmq.Context.instance()
     socket = context.socket(zmq.ROUTER)
     socket.setsockopt(zmq.LINGER, 0)
-    endpoint = f"inproc://test-teams-{id(socket):x}"
+    endpoint = f"inproc://test-teams-{next(ENDPOINTS)}"
     socket.bind(endpoint)
     clients: list[TeamClient] = []
 
