@@ -558,9 +558,11 @@ clearance(World, BX, BY, GX, GY, Clear) :-
               robot_x(Opp, OX0),
               robot_y(Opp, OY0),
               robot_theta(Opp, OTh),
+              AX is Reach*cos(OTh),
+              AY is Reach*sin(OTh),
               member(K, [0.0, 1.0, -1.0]),
-              OX is OX0 + K*Reach*cos(OTh),
-              OY is OY0 + K*Reach*sin(OTh),
+              OX is OX0 + K*AX,
+              OY is OY0 + K*AY,
               segment_distance(BX, BY, GX, GY, OX, OY, D)
             ),
             Ds),
@@ -713,8 +715,9 @@ pass_lead_s(0.3).
 %   ball's edge 1 cm inside them. From the penalty mark that is a
 %   24 degree turn of the strike; Rakiduam 2007's goalkeeper, which
 %   comes out at a ball in its penalty area, stopped most strikes of
-%   17-22 degrees (aims 12-16 cm off the axis). A goal mouth with no opponent in front of it counts as
-%   10 m clear, farther than any field's diagonal.
+%   17-22 degrees (aims 12-16 cm off the axis). A goal mouth with no
+%   opponent in front of it counts as 10 m clear, farther than any
+%   field's diagonal.
 aim_spread(0.425).
 %   An opponent stands in the way of a shot from where it is and from
 %   where it gets first: a differential-drive robot moves along its

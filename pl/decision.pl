@@ -26,7 +26,7 @@
 :- use_module(reactive, [rakiduam_step/4, rakiduam_wheels/2,
                          rakiduam_commanded/3]).
 :- use_module(actions, [execute_action/3, drive_to/5]).
-:- use_module(field_grid, [field_geometry/2]).
+:- use_module(field_grid, [own_area_box/3, in_own_box/4]).
 :- use_module(goalkeeper, [goalkeeper_intention/3]).
 :- use_module(representation, [intention_achieved/2]).
 :- use_module(perceptions, [robot_name/2, robot_id/2, robot_x/2, robot_y/2,
@@ -482,7 +482,7 @@ area_guarded_wheels(World, Robot, Wheels0, Wheels) :-
     (   robot_id(Robot, Id),
         Id =\= 0,
         area_rule(DepthKey, WidthKey, Max),
-        area_box(DepthKey, WidthKey, Box),
+        own_area_box(DepthKey, WidthKey, Box),
         area_exit(World, Robot, Wheels0, Box, Max, Exit)
     ->  area_exit_slow_radius_m(SR),
         drive_to(World, Robot, Exit, [avoid(false), slow_radius(SR)], Wheels)
@@ -516,26 +516,16 @@ area_exit_step_m(0.05).
 %   it and the speed it came in with carried it in (seed 103).
 area_exit_slow_radius_m(0.02).
 
-%   box(Front, HalfWidth): the area is the points with X =< Front and
-%   |Y| =< HalfWidth in the team frame (the goal box behind the line
-%   included, as the referee judges).
-area_box(DepthKey, WidthKey, box(Front, HalfWidth)) :-
-    field_geometry(length, L),
-    field_geometry(DepthKey, D),
-    field_geometry(WidthKey, W),
-    Front is -L/2 + D,
-    HalfWidth is W/2.
-
 area_exit(World, Robot, wheels(L, R), Box, Max, Exit) :-
     robot_x(Robot, X),
     robot_y(Robot, Y),
     area_margin_m(M),
-    (   in_box(Box, 0.0, X, Y)
+    (   in_own_box(Box, 0.0, X, Y)
     ->  robot_name(Robot, Name),
         aggregate_all(count,
                       ( other_field_player(World, Name, O),
                         robot_x(O, OX), robot_y(O, OY),
-                        in_box(Box, 0.0, OX, OY)
+                        in_own_box(Box, 0.0, OX, OY)
                       ),
                       Others)
     ;   robot_theta(Robot, Th),
@@ -545,9 +535,9 @@ area_exit(World, Robot, wheels(L, R), Box, Max, Exit) :-
         robot_vy(Robot, VY),
         PX is X + H*(VX + V*cos(Th))/2,
         PY is Y + H*(VY + V*sin(Th))/2,
-        (   in_box(Box, M, X, Y)
+        (   in_own_box(Box, M, X, Y)
         ->  true
-        ;   in_box(Box, M, PX, PY)
+        ;   in_own_box(Box, M, PX, PY)
         ),
         robot_name(Robot, Name),
         aggregate_all(count,
@@ -570,19 +560,15 @@ other_field_player(World, Name, Robot) :-
 arriving(Box, Margin, Robot) :-
     robot_x(Robot, X),
     robot_y(Robot, Y),
-    (   in_box(Box, Margin, X, Y)
+    (   in_own_box(Box, Margin, X, Y)
     ->  true
     ;   area_lookahead_s(H),
         robot_vx(Robot, VX),
         robot_vy(Robot, VY),
         PX is X + H*VX,
         PY is Y + H*VY,
-        in_box(Box, Margin, PX, PY)
+        in_own_box(Box, Margin, PX, PY)
     ).
-
-in_box(box(Front, HalfWidth), Margin, X, Y) :-
-    X =< Front + Margin,
-    abs(Y) =< HalfWidth + Margin.
 
 %   Where a robot at (X, Y) leaves the area widened by Margin:
 %   straight up field, area_exit_step_m/1 past the area's front when it

@@ -12,6 +12,8 @@
             centro_arco_propio/2,       % -Cell, -Point
             centro_arco_contrario/2,    % -Cell, -Point
             in_own_penalty_area/2,      % +X, +Y
+            own_area_box/3,             % +DepthKey, +WidthKey, -Box
+            in_own_box/4,               % +Box, +Margin, +X, +Y
             cell_in_own_goal_area/1,    % +Cell
             cell_in_own_penalty_area/1, % +Cell
             clamp_to_field/4            % +X0, +Y0, -X, -Y
@@ -303,11 +305,31 @@ middle_row(R) :-
 in_own_penalty_area(X, Y) :-
     must_be(number, X),
     must_be(number, Y),
+    own_area_box(penalty_area_depth_m, penalty_area_width_m, Box),
+    in_own_box(Box, 0.0, X, Y).
+
+%!  own_area_box(+DepthKey, +WidthKey, -Box) is det.
+%
+%   Box = box(Front, HalfWidth): the area in front of the own goal whose
+%   depth and width are the geometry's DepthKey and WidthKey (the goal
+%   area, the penalty area), as the points with X =< Front and |Y| =<
+%   HalfWidth in the team frame (the goal box behind the line included,
+%   as the referee judges).
+
+own_area_box(DepthKey, WidthKey, box(Front, HalfWidth)) :-
     field_geometry(length, L),
-    field_geometry(penalty_area_depth_m, D),
-    field_geometry(penalty_area_width_m, PW),
-    X =< -L/2 + D,
-    abs(Y) =< PW/2.
+    field_geometry(DepthKey, D),
+    field_geometry(WidthKey, W),
+    Front is -L/2 + D,
+    HalfWidth is W/2.
+
+%!  in_own_box(+Box, +Margin, +X, +Y) is semidet.
+%
+%   The point lies within Margin of own_area_box/3's Box.
+
+in_own_box(box(Front, HalfWidth), Margin, X, Y) :-
+    X =< Front + Margin,
+    abs(Y) =< HalfWidth + Margin.
 
 %!  cell_in_own_goal_area(+Cell) is semidet.
 %
@@ -342,11 +364,8 @@ cell_in_own_penalty_area(Cell) :-
 cell_in_own_box(Cell, DepthKey, WidthKey, Margin) :-
     must_be(cell, Cell),
     cell_center(Cell, X, Y),
-    field_geometry(length, L),
-    field_geometry(DepthKey, D),
-    field_geometry(WidthKey, W),
-    X =< -L/2 + D + Margin,
-    abs(Y) =< W/2 + Margin.
+    own_area_box(DepthKey, WidthKey, Box),
+    in_own_box(Box, Margin, X, Y).
 
 %!  clamp_to_field(+X0, +Y0, -X, -Y) is det.
 %
