@@ -517,7 +517,9 @@ plan_estimate(Domain0, State, Plan, Heuristic, H) :-
     make_context(Domain, State, Plan, Ctx),
     Plan = plan(As, Os, Ls, Agenda, DC),
     orderings_in(As, Os, Ord),
-    plan_h(Ctx, Heuristic, plan(As, Ord, Ls, Agenda, DC), H).
+    Plan1 = plan(As, Ord, Ls, Agenda, DC),
+    plan_effects(Ctx, Plan1, Effects),
+    plan_h(Ctx, Heuristic, Plan1, Effects, H).
 
 %!  pddl_search_options(-Options) is det.
 %
@@ -1538,7 +1540,7 @@ fluent_cost(Ctx, P, Cost) :-
     ;   Cost = inf
     ).
 
-%!  plan_h(+Ctx, +Heuristic, +Plan, -H) is semidet.
+%!  plan_h(+Ctx, +Heuristic, +Plan, +Effects, -H) is semidet.
 %
 %   The estimate of Heuristic (`add`, `addr` or `ff`, see the module
 %   header) of Plan's open conditions; fails if one of
@@ -1547,13 +1549,14 @@ fluent_cost(Ctx, P, Cost) :-
 %   reachable ground instances: a lifted condition alone (`clear(X)`)
 %   would cost as little as its cheapest instance anywhere, and a plan
 %   of lifted steps would look almost done.  A lifted step with no
-%   reachable instance fails the plan.
+%   reachable instance fails the plan.  Effects is plan_effects/3 of
+%   Plan.
 
-plan_h(Ctx, Heur, Plan, H) :-
+plan_h(Ctx, Heur, Plan, Effects, H) :-
     Plan = plan(As, _, _, Agenda0, _),
     (   Heur == add
     ->  Agenda = Agenda0
-    ;   plan_effect_index(Ctx, achieves, Plan, Adders),
+    ;   effects_index(achieves, Effects, Plan, Adders),
         exclude(reusable(Ctx, Adders), Agenda0, Agenda)
     ),
     foldl(step_goals_cost(Ctx, Agenda), As, 0, H1),
@@ -1652,42 +1655,72 @@ reusable(Ctx, Adders, goal(P, N)) :-
     !.
 
 %   index(Relation, Map, Lifted, Os): a plan's steps by their effects of
-%   Relation (`achieves` or `deletes`), built once for the many open
-%   conditions asked about: Map the ground effects of its ground steps,
+%   Relation (`achieves` or `deletes`), for the many open conditions
+%   and links asked about: Map the ground effects of its ground steps,
 %   ordered, each as Atom-Steps, Steps the set of steps (a bitset as in
 %   the orderings); Lifted e(M, A) for each other step M of action A
-%   (its action or an effect has variables); Os the plan's orderings.
-plan_effect_index(Ctx, Relation, plan(As, Os, _, _, _), index(Relation, Map, Lifted, Os)) :-
-    foldl(step_effect_pairs(Ctx, Relation), As, Pairs-Lifted, []-[]),
-    msort(Pairs, Sorted),
-    group_step_bits(Sorted, Map).
+%   (its action or an effect had variables when the step was indexed);
+%   Os the plan's orderings.  A step that a later binding grounds stays
+%   in Lifted, where has_effect/4 gives it the same effects.
+%
+%   A search node carries effects(Adds, Dels), each eff(Map, Lifted),
+%   the index without the orderings: the search adds a step, never
+%   removes one, so a child's effects are its parent's with the new
+%   step's merged in (plan_step_effects/4), not rebuilt from the plan.
+effects_index(achieves, effects(eff(Map, Lifted), _), plan(_, Os, _, _, _),
+              index(achieves, Map, Lifted, Os)).
+effects_index(deletes, effects(_, eff(Map, Lifted)), plan(_, Os, _, _, _),
+              index(deletes, Map, Lifted, Os)).
 
-step_effect_pairs(Ctx, Relation, act(M, A), Pairs0-Lifted0, Pairs-Lifted) :-
+%!  plan_effects(+Ctx, +Plan, -Effects) is det.
+%
+%   Effects is effects(Adds, Dels), the index of Plan's steps by what
+%   they add and delete.
+
+plan_effects(Ctx, plan(As, _, _, _, _), Effects) :-
+    foldl(step_effects(Ctx), As, effects(eff([], []), eff([], [])), Effects).
+
+%   Effects with the step K of Plan added.
+plan_step_effects(Ctx, K, plan(As, _, _, _, _), Effects0, Effects) :-
+    memberchk_step(K, As, A),
+    step_effects(Ctx, act(K, A), Effects0, Effects).
+
+step_effects(Ctx, act(M, A), effects(Adds0, Dels0), effects(Adds, Dels)) :-
+    relation_step_effects(Ctx, achieves, M, A, Adds0, Adds),
+    relation_step_effects(Ctx, deletes, M, A, Dels0, Dels).
+
+relation_step_effects(Ctx, Relation, M, A, eff(Map0, Lifted0), eff(Map, Lifted)) :-
     (   ground(A),
         action_effects(Ctx, Relation, A, Es),
         ground(Es)
-    ->  effect_pairs(Es, M, Pairs0, Pairs),
-        Lifted0 = Lifted
-    ;   Pairs0 = Pairs,
-        Lifted0 = [e(M, A)|Lifted]
+    ->  sort(Es, Sorted),
+        Bit is (1 << M),
+        merge_effects(Sorted, Bit, Map0, Map),
+        Lifted = Lifted0
+    ;   Map = Map0,
+        Lifted = [e(M, A)|Lifted0]
     ).
 
-effect_pairs([], _, Pairs, Pairs).
-effect_pairs([E|Es], M, [E-M|Pairs0], Pairs) :-
-    effect_pairs(Es, M, Pairs0, Pairs).
+%   Map is Map0 (ordered Atom-Steps) with the step Bit among the steps of
+%   each atom of the ordered set Es.
+merge_effects([], _, Map, Map).
+merge_effects([E|Es], Bit, Map0, Map) :-
+    merge_effect(Map0, E, Es, Bit, Map).
 
-group_step_bits([], []).
-group_step_bits([E-M|Pairs], [E-Bits|Map]) :-
-    B0 is (1 << M),
-    same_effect_bits(Pairs, E, B0, Bits, Rest),
-    group_step_bits(Rest, Map).
-
-same_effect_bits([E1-M|Pairs], E, B0, Bits, Rest) :-
-    E1 == E,
-    !,
-    B1 is B0 \/ (1 << M),
-    same_effect_bits(Pairs, E, B1, Bits, Rest).
-same_effect_bits(Pairs, _, Bits, Bits, Pairs).
+merge_effect([], E, Es, Bit, [E-Bit|Map]) :-
+    merge_effects(Es, Bit, [], Map).
+merge_effect([E0-B0|Map0], E, Es, Bit, Map) :-
+    compare(Order, E0, E),
+    (   Order == (<)
+    ->  Map = [E0-B0|Map1],
+        merge_effect(Map0, E, Es, Bit, Map1)
+    ;   Order == (=)
+    ->  B is B0 \/ Bit,
+        Map = [E0-B|Map1],
+        merge_effects(Es, Bit, Map0, Map1)
+    ;   Map = [E-Bit|Map1],
+        merge_effects(Es, Bit, [E0-B0|Map0], Map1)
+    ).
 
 %   Bits: the steps of the index with an effect that unifies with P.
 effect_step_bits(Ctx, index(Relation, Map, Lifted, _), P, Bits) :-
@@ -1807,10 +1840,11 @@ goal_cost(Ctx, goal(P, _), H0, H) :-
                  *           SEARCH             *
                  *******************************/
 
-%   node(Plan, Threats): Threats the threat(Step, Link) pairs found so
-%   far and not yet known to be resolved.
+%   node(Plan, Threats, Effects): Threats the threat(Step, Link) pairs
+%   found so far and not yet known to be resolved, Effects Plan's steps
+%   indexed by their effects (plan_effects/3).
 
-root_node(Ctx, Plan0, DB, node(Plan, Threats)) :-
+root_node(Ctx, Plan0, DB, node(Plan, Threats, Effects)) :-
     Plan0 = plan(As, Os, Ls, Agenda0, DC0),
     check_constraints(DC0, DC1),
     normalise_agenda(Ctx, Agenda0, DC1, Agenda1, DC2),
@@ -1818,7 +1852,8 @@ root_node(Ctx, Plan0, DB, node(Plan, Threats)) :-
     propagate(Ctx, plan(As, Ord, Ls, Agenda1, DC2), Plan),
     length(As, NA),
     NA =< DB,
-    all_threats(Ctx, Plan, Threats).
+    all_threats(Ctx, Plan, Threats),
+    plan_effects(Ctx, Plan, Effects).
 
 %   Re-classify an agenda given from outside: derived goals are expanded
 %   and inequalities move to the constraints.
@@ -1833,12 +1868,12 @@ normalise_agenda(Ctx, [goal(C, N)|Gs], DC0, Agenda, DC) :-
 %   tie-break (h, or the work: the open conditions and threats still to
 %   resolve), and among equals the newest first.
 push_node(Ctx, Cfg, Seen, Node, Heap0-Seq0, Heap-Seq) :-
-    Node = node(Plan, Threats),
+    Node = node(Plan, Threats, Effects),
     plan_key(Plan, Key),
     add_nb_set(Key, Seen, New),
     cfg_heuristic(Cfg, Heur),
     (   New == true,
-        plan_h(Ctx, Heur, Plan, H)
+        plan_h(Ctx, Heur, Plan, Effects, H)
     ->  plan_cost(Ctx, Plan, G),
         cfg_search(Cfg, Search),
         (   Search == astar
@@ -1912,7 +1947,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     (   search_stops(Empty, Heap0, Seq0, Limits, Counts0, Outcome0)
     ->  Outcome = Outcome0
     ;   get_from_heap(Heap0, _, Node, Heap1),
-        Node = node(Plan, Threats0),
+        Node = node(Plan, Threats0, Effects),
         live_threats(Plan, Ctx, Threats0, Threats),
         Expanded is Expanded0 + 1,
         (   Threats == [],
@@ -1920,7 +1955,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
         ->  Plan = plan(As, Ord, Ls, Agenda, DC),
             orderings_out(Ord, Os),
             Outcome = found(plan(As, Os, Ls, Agenda, DC), counts(Expanded, Generated0))
-        ;   findall(Child, refine(Ctx, DB, Cfg, node(Plan, Threats), Child), Children),
+        ;   findall(Child, refine(Ctx, DB, Cfg, node(Plan, Threats, Effects), Child), Children),
             length(Children, NC),
             Generated is Generated0 + NC,
             debug(cpop(search), 'expanded ~d: ~p, ~d children',
@@ -1962,21 +1997,27 @@ live_threats(Plan, Ctx, Threats0, Threats) :-
 %   Child resolves one flaw of Node, the one the strategy Cfg chooses
 %   (choose_flaw/5), with at most DB steps.
 
-refine(Ctx, DB, Cfg, node(Plan0, Threats0), Child) :-
-    choose_flaw(Cfg, Ctx, Plan0, Threats0, Flaw),
-    resolve_flaw(Flaw, Ctx, DB, Plan0, Threats0, Child).
+refine(Ctx, DB, Cfg, Node, Child) :-
+    choose_flaw(Cfg, Ctx, Node, Flaw),
+    resolve_flaw(Flaw, Ctx, DB, Node, Child).
 
-resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, Plan0, _, node(Plan, Threats)) :-
+resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, Effects),
+             node(Plan, Threats, Effects)) :-
     resolve_threat(Ctx, S, Link, Plan0, Plan1),
     propagate(Ctx, Plan1, Plan).
-resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, Plan0, Threats0, node(Plan, Threats)) :-
+resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0),
+             node(Plan, Threats, Effects)) :-
     Plan0 = plan(As, Os, Ls, _, DC),
     resolve_goal(Kind, Ctx, DB, Goal, plan(As, Os, Ls, Agenda1, DC), Plan1, New),
     propagate(Ctx, Plan1, Plan),
+    (   New = step(K, _)
+    ->  plan_step_effects(Ctx, K, Plan, Effects0, Effects)
+    ;   Effects = Effects0
+    ),
     new_threats(Ctx, New, Plan, Threats1),
     append(Threats1, Threats0, Threats).
 
-%!  choose_flaw(+Cfg, +Ctx, +Plan, +Threats, -Flaw) is det.
+%!  choose_flaw(+Cfg, +Ctx, +Node, -Flaw) is det.
 %
 %   The flaw the strategy works on: threat(Threat, OtherThreats) or
 %   goal(Goal, Kind, OtherGoals).  With `lcfr` and `zlifo` a threat
@@ -1989,10 +2030,10 @@ resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, Plan0, Threats0, node(Plan, Thr
 %   equals; with none of them, the open condition of the newest step
 %   (the local ones) with the fewest refinements.
 
-choose_flaw(Cfg, Ctx, Plan, Threats, Flaw) :-
+choose_flaw(Cfg, Ctx, node(Plan, Threats, Effects), Flaw) :-
     cfg_flaw_order(Cfg, Order),
     (   Order == lcfr_loc_conf
-    ->  conflict_first_flaw(Ctx, Plan, Threats, Flaw)
+    ->  conflict_first_flaw(Ctx, Plan, Threats, Effects, Flaw)
     ;   Threats = [T|Ts]
     ->  cfg_threat_order(Cfg, ThreatOrder),
         (   ThreatOrder == first
@@ -2003,7 +2044,8 @@ choose_flaw(Cfg, Ctx, Plan, Threats, Flaw) :-
             Flaw = threat(Threat, Others)
         )
     ;   Plan = plan(_, _, _, Agenda0, _),
-        select_flaw(Order, Ctx, Plan, Agenda0, Goal, Kind, Agenda),
+        effects_index(achieves, Effects, Plan, Adders),
+        select_flaw(Order, Ctx, Adders, Agenda0, Goal, Kind, Agenda),
         Flaw = goal(Goal, Kind, Agenda)
     ).
 
@@ -2014,11 +2056,11 @@ threat_costs(Ctx, Plan, Threats, Costs) :-
                     ),
             Costs).
 
-conflict_first_flaw(Ctx, Plan, Threats, Flaw) :-
+conflict_first_flaw(Ctx, Plan, Threats, Effects, Flaw) :-
     Plan = plan(_, _, _, Agenda0, _),
     threat_costs(Ctx, Plan, Threats, TCosts),
-    plan_effect_index(Ctx, achieves, Plan, Adders),
-    plan_effect_index(Ctx, deletes, Plan, Deleters),
+    effects_index(achieves, Effects, Plan, Adders),
+    effects_index(deletes, Effects, Plan, Deleters),
     findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
                       classify(Ctx, C, fluent),
                       step_has(Ctx, Deleters, N, C),
@@ -2066,8 +2108,7 @@ newest_step_goals(Agenda, Positions) :-
                ),
             Positions).
 
-select_flaw(Flaw, Ctx, Plan, Agenda0, Goal, Kind, Agenda) :-
-    plan_effect_index(Ctx, achieves, Plan, Adders),
+select_flaw(Flaw, Ctx, Adders, Agenda0, Goal, Kind, Agenda) :-
     findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
                       flaw_cost(Ctx, Adders, C, N, Cost)
                     ),
@@ -2675,7 +2716,7 @@ separate([Act1-Q|Pairs], Act, P, DC0, DC) :-
 %   effects; forward_task/3 fails otherwise.
 
 forward_task(Ctx, Roots, ftask(Ops, Goal, S0, Atoms, Numbers, Goals)) :-
-    Roots = [node(plan([], _, [], Agenda, []), [])],
+    Roots = [node(plan([], _, [], Agenda, []), [], _)],
     maplist(ground_finish_fluent(Ctx), Agenda, Goals),
     ctx_start(Ctx, Start),
     assoc_to_values(Start, StateLists),

@@ -850,3 +850,47 @@ thread_results(Problems, Expected) :-
                                                    Gen1 == Gen
                                                  ),
                    Problems, Expected)).
+
+%   The structures a search node carries, on small plans checked by hand.
+%   They are internal to pop.pl, so they are called module-qualified.
+
+:- begin_tests(pop_node).
+
+%   Three blocks: c on a, a and b on the table.
+node_state([on(c, a), on(a, table), on(b, table), clear(c), clear(b)]).
+
+node_context(Plan, Ctx) :-
+    node_state(S),
+    pop:make_context(blocks, S, Plan, Ctx).
+
+test(effects_of_steps_by_hand,
+     [Adds, Dels] == [[clear(a)-2, clear(table)-4, on(a, b)-4, on(c, table)-2],
+                      [clear(b)-4, clear(table)-2, on(a, table)-4, on(c, a)-2]]) :-
+    % step 1 moves c from a to the table (bit 2), step 2 a from the
+    % table onto b (bit 4); each atom with the set of its steps
+    P = plan([act(2, move(a, table, b)), act(1, move(c, a, table))], [], [], [], []),
+    node_context(P, Ctx),
+    pop:plan_effects(Ctx, P, effects(eff(Adds, []), eff(Dels, []))).
+
+test(effects_of_a_new_step_merged_into_the_parents) :-
+    % the index of a child, its parent's with the new step merged in,
+    % is the index built from the child's plan; a lifted step is kept
+    % apart and found by its effects; steps 1 and 3 both clear a
+    P1 = plan([act(1, move(c, a, table))], [], [], [], []),
+    P3 = plan([act(3, move(b, a, c)), act(2, move(_, _, a)), act(1, move(c, a, table))],
+              [], [], [], []),
+    node_context(P3, Ctx),
+    pop:plan_effects(Ctx, P1, E1),
+    pop:plan_step_effects(Ctx, 2, P3, E1, E2),
+    pop:plan_step_effects(Ctx, 3, P3, E2, E3),
+    pop:plan_effects(Ctx, P3, Scratch),
+    assertion(E3 =@= Scratch),
+    E3 = effects(eff(Adds, Lifted), _),
+    assertion(Adds == [clear(a)-10, on(b, c)-8, on(c, table)-2]),
+    assertion(Lifted = [e(2, move(_, _, a))]),
+    pop:orderings_in([act(1, x), act(2, y), act(3, z)], [], Ord),
+    pop:effects_index(achieves, E3, plan([], Ord, [], [], []), Index),
+    pop:effect_step_bits(Ctx, Index, on(_, a), Bits),
+    assertion(Bits == 4).
+
+:- end_tests(pop_node).
