@@ -519,7 +519,8 @@ plan_estimate(Domain0, State, Plan, Heuristic, H) :-
     orderings_in(As, Os, Ord),
     Plan1 = plan(As, Ord, Ls, Agenda, DC),
     plan_effects(Ctx, Plan1, Effects),
-    plan_h(Ctx, Heuristic, Plan1, Effects, H).
+    waiting_count(Ctx, Agenda, W),
+    plan_h(Ctx, Heuristic, node(Plan1, [], Effects, W), H).
 
 %!  pddl_search_options(-Options) is det.
 %
@@ -1540,7 +1541,7 @@ fluent_cost(Ctx, P, Cost) :-
     ;   Cost = inf
     ).
 
-%!  plan_h(+Ctx, +Heuristic, +Plan, +Effects, -H) is semidet.
+%!  plan_h(+Ctx, +Heuristic, +Node, -H) is semidet.
 %
 %   The estimate of Heuristic (`add`, `addr` or `ff`, see the module
 %   header) of Plan's open conditions; fails if one of
@@ -1549,21 +1550,26 @@ fluent_cost(Ctx, P, Cost) :-
 %   reachable ground instances: a lifted condition alone (`clear(X)`)
 %   would cost as little as its cheapest instance anywhere, and a plan
 %   of lifted steps would look almost done.  A lifted step with no
-%   reachable instance fails the plan.  Effects is plan_effects/3 of
-%   Plan.
+%   reachable instance fails the plan.  Node is node(Plan, _, Effects,
+%   Waiting), as a search node holds it (the plan's effect index and
+%   the number of its open conditions that are not fluents).
 
-plan_h(Ctx, Heur, Plan, Effects, H) :-
+plan_h(Ctx, Heur, node(Plan, _, Effects, W), H) :-
     Plan = plan(As, _, _, Agenda0, _),
     (   Heur == add
     ->  Agenda = Agenda0
     ;   effects_index(achieves, Effects, Plan, Adders),
-        exclude(reusable(Ctx, Adders), Agenda0, Agenda)
+        exclude(reusable(Ctx, W, Adders), Agenda0, Agenda)
     ),
-    foldl(step_goals_cost(Ctx, Agenda), As, 0, H1),
-    include(goal_of_ground_step(As), Agenda, Direct),
+    (   ground(As)
+    ->  H1 = 0,
+        Direct = Agenda
+    ;   foldl(step_goals_cost(Ctx, Agenda), As, 0, H1),
+        include(goal_of_ground_step(As), Agenda, Direct)
+    ),
     (   Heur == ff
-    ->  relaxed_plan_cost(Ctx, Direct, H2)
-    ;   goals_cost(Ctx, Direct, H2)
+    ->  relaxed_plan_cost(Ctx, W, Direct, H2)
+    ;   goals_cost(Ctx, W, Direct, H2)
     ),
     H is H1 + H2.
 
@@ -1574,12 +1580,12 @@ plan_h(Ctx, Heur, Plan, Effects, H) :-
 %   it serves; an open condition that a step of the plan can supply was
 %   left out by the caller (reuse), an atom of State costs nothing.  A
 %   lifted condition costs its h_add.  Fails when a goal is unreachable.
-relaxed_plan_cost(Ctx, Goals, H) :-
-    foldl(relaxed_goal(Ctx), Goals, rp([], [], 0), rp(_, Actions, H0)),
+relaxed_plan_cost(Ctx, W, Goals, H) :-
+    foldl(relaxed_goal(Ctx, W), Goals, rp([], [], 0), rp(_, Actions, H0)),
     foldl(step_cost_of(Ctx), Actions, H0, H).
 
-relaxed_goal(Ctx, goal(P, _), RP0, RP) :-
-    classify(Ctx, P, Kind),
+relaxed_goal(Ctx, W, goal(P, _), RP0, RP) :-
+    agenda_kind(Ctx, W, P, Kind),
     (   Kind \== fluent
     ->  RP = RP0
     ;   ground(P)
@@ -1649,8 +1655,8 @@ fluent_cost_sum(Ctx, P, H0, H) :-
 
 %   ADDR: an open fluent condition that an existing step can supply
 %   costs nothing.
-reusable(Ctx, Adders, goal(P, N)) :-
-    classify(Ctx, P, fluent),
+reusable(Ctx, W, Adders, goal(P, N)) :-
+    agenda_kind(Ctx, W, P, fluent),
     step_has(Ctx, Adders, N, P),
     !.
 
@@ -1824,11 +1830,11 @@ ground_instance(Ctx, A) :-
     instance_candidates(Ctx, A, Instances),
     member(A, Instances).
 
-goals_cost(Ctx, Goals, H) :-
-    foldl(goal_cost(Ctx), Goals, 0, H).
+goals_cost(Ctx, W, Goals, H) :-
+    foldl(goal_cost(Ctx, W), Goals, 0, H).
 
-goal_cost(Ctx, goal(P, _), H0, H) :-
-    classify(Ctx, P, Kind),
+goal_cost(Ctx, W, goal(P, _), H0, H) :-
+    agenda_kind(Ctx, W, P, Kind),
     (   Kind == fluent
     ->  fluent_cost(Ctx, P, C),
         C \== inf,
@@ -1840,20 +1846,41 @@ goal_cost(Ctx, goal(P, _), H0, H) :-
                  *           SEARCH             *
                  *******************************/
 
-%   node(Plan, Threats, Effects): Threats the threat(Step, Link) pairs
-%   found so far and not yet known to be resolved, Effects Plan's steps
-%   indexed by their effects (plan_effects/3).
+%   node(Plan, Threats, Effects, Waiting): Threats the threat(Step,
+%   Link) pairs found so far and not yet known to be resolved, Effects
+%   Plan's steps indexed by their effects (plan_effects/3), Waiting the
+%   number of Plan's open conditions that are not fluents (static
+%   relations and tests waiting for bindings).  A condition's kind is
+%   its predicate's, fixed for the call, so a child's Waiting is its
+%   parent's, less the condition resolved or proved, plus the new
+%   step's: with none waiting, no open condition need be classified.
 
-root_node(Ctx, Plan0, DB, node(Plan, Threats, Effects)) :-
+root_node(Ctx, Plan0, DB, node(Plan, Threats, Effects, W)) :-
     Plan0 = plan(As, Os, Ls, Agenda0, DC0),
     check_constraints(DC0, DC1),
     normalise_agenda(Ctx, Agenda0, DC1, Agenda1, DC2),
     orderings_in(As, Os, Ord),
-    propagate(Ctx, plan(As, Ord, Ls, Agenda1, DC2), Plan),
+    waiting_count(Ctx, Agenda1, W0),
+    propagate(Ctx, plan(As, Ord, Ls, Agenda1, DC2), W0, Plan, W),
     length(As, NA),
     NA =< DB,
     all_threats(Ctx, Plan, Threats),
     plan_effects(Ctx, Plan, Effects).
+
+%   W: the goals of Agenda that are not fluents.
+waiting_count(Ctx, Agenda, W) :-
+    aggregate_all(count, ( member(goal(C, _), Agenda),
+                           \+ classify(Ctx, C, fluent)
+                         ),
+                  W).
+
+%   The kind of C, an open condition of a plan with W of them not
+%   fluents.
+agenda_kind(Ctx, W, C, Kind) :-
+    (   W == 0
+    ->  Kind = fluent
+    ;   classify(Ctx, C, Kind)
+    ).
 
 %   Re-classify an agenda given from outside: derived goals are expanded
 %   and inequalities move to the constraints.
@@ -1868,12 +1895,12 @@ normalise_agenda(Ctx, [goal(C, N)|Gs], DC0, Agenda, DC) :-
 %   tie-break (h, or the work: the open conditions and threats still to
 %   resolve), and among equals the newest first.
 push_node(Ctx, Cfg, Seen, Node, Heap0-Seq0, Heap-Seq) :-
-    Node = node(Plan, Threats, Effects),
+    Node = node(Plan, Threats, _, _),
     plan_key(Plan, Key),
     add_nb_set(Key, Seen, New),
     cfg_heuristic(Cfg, Heur),
     (   New == true,
-        plan_h(Ctx, Heur, Plan, Effects, H)
+        plan_h(Ctx, Heur, Node, H)
     ->  plan_cost(Ctx, Plan, G),
         cfg_search(Cfg, Search),
         (   Search == astar
@@ -1947,7 +1974,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     (   search_stops(Empty, Heap0, Seq0, Limits, Counts0, Outcome0)
     ->  Outcome = Outcome0
     ;   get_from_heap(Heap0, _, Node, Heap1),
-        Node = node(Plan, Threats0, Effects),
+        Node = node(Plan, Threats0, Effects, W),
         live_threats(Plan, Ctx, Threats0, Threats),
         Expanded is Expanded0 + 1,
         (   Threats == [],
@@ -1955,7 +1982,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
         ->  Plan = plan(As, Ord, Ls, Agenda, DC),
             orderings_out(Ord, Os),
             Outcome = found(plan(As, Os, Ls, Agenda, DC), counts(Expanded, Generated0))
-        ;   findall(Child, refine(Ctx, DB, Cfg, node(Plan, Threats, Effects), Child), Children),
+        ;   findall(Child, refine(Ctx, DB, Cfg, node(Plan, Threats, Effects, W), Child), Children),
             length(Children, NC),
             Generated is Generated0 + NC,
             debug(cpop(search), 'expanded ~d: ~p, ~d children',
@@ -2001,16 +2028,24 @@ refine(Ctx, DB, Cfg, Node, Child) :-
     choose_flaw(Cfg, Ctx, Node, Flaw),
     resolve_flaw(Flaw, Ctx, DB, Node, Child).
 
-resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, Effects),
-             node(Plan, Threats, Effects)) :-
+resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, Effects, W0),
+             node(Plan, Threats, Effects, W)) :-
     resolve_threat(Ctx, S, Link, Plan0, Plan1),
-    propagate(Ctx, Plan1, Plan).
-resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0),
-             node(Plan, Threats, Effects)) :-
+    propagate(Ctx, Plan1, W0, Plan, W).
+resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0, W0),
+             node(Plan, Threats, Effects, W)) :-
     Plan0 = plan(As, Os, Ls, _, DC),
     resolve_goal(Kind, Ctx, DB, Goal, plan(As, Os, Ls, Agenda1, DC), Plan1, New),
-    propagate(Ctx, Plan1, Plan),
-    (   New = step(K, _)
+    (   Kind == fluent
+    ->  W1 = W0
+    ;   W1 is W0 - 1
+    ),
+    (   New = step(_, _, NewWaiting)
+    ->  W2 is W1 + NewWaiting
+    ;   W2 = W1
+    ),
+    propagate(Ctx, Plan1, W2, Plan, W),
+    (   New = step(K, _, _)
     ->  plan_step_effects(Ctx, K, Plan, Effects0, Effects)
     ;   Effects = Effects0
     ),
@@ -2030,10 +2065,10 @@ resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0)
 %   equals; with none of them, the open condition of the newest step
 %   (the local ones) with the fewest refinements.
 
-choose_flaw(Cfg, Ctx, node(Plan, Threats, Effects), Flaw) :-
+choose_flaw(Cfg, Ctx, node(Plan, Threats, Effects, W), Flaw) :-
     cfg_flaw_order(Cfg, Order),
     (   Order == lcfr_loc_conf
-    ->  conflict_first_flaw(Ctx, Plan, Threats, Effects, Flaw)
+    ->  conflict_first_flaw(Ctx, Plan, Threats, Effects, W, Flaw)
     ;   Threats = [T|Ts]
     ->  cfg_threat_order(Cfg, ThreatOrder),
         (   ThreatOrder == first
@@ -2045,7 +2080,7 @@ choose_flaw(Cfg, Ctx, node(Plan, Threats, Effects), Flaw) :-
         )
     ;   Plan = plan(_, _, _, Agenda0, _),
         effects_index(achieves, Effects, Plan, Adders),
-        select_flaw(Order, Ctx, Adders, Agenda0, Goal, Kind, Agenda),
+        select_flaw(Order, Ctx, W, Adders, Agenda0, Goal, Kind, Agenda),
         Flaw = goal(Goal, Kind, Agenda)
     ).
 
@@ -2056,15 +2091,15 @@ threat_costs(Ctx, Plan, Threats, Costs) :-
                     ),
             Costs).
 
-conflict_first_flaw(Ctx, Plan, Threats, Effects, Flaw) :-
+conflict_first_flaw(Ctx, Plan, Threats, Effects, W, Flaw) :-
     Plan = plan(_, _, _, Agenda0, _),
     threat_costs(Ctx, Plan, Threats, TCosts),
     effects_index(achieves, Effects, Plan, Adders),
     effects_index(deletes, Effects, Plan, Deleters),
     findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
-                      classify(Ctx, C, fluent),
+                      agenda_kind(Ctx, W, C, fluent),
                       step_has(Ctx, Deleters, N, C),
-                      flaw_cost(Ctx, Adders, C, N, Cost)
+                      flaw_cost(Ctx, W, Adders, C, N, Cost)
                     ),
             GCosts),
     (   TCosts == [],
@@ -2072,11 +2107,11 @@ conflict_first_flaw(Ctx, Plan, Threats, Effects, Flaw) :-
     ->  newest_step_goals(Agenda0, Local),
         findall(Cost-I, ( member(I, Local),
                           nth1(I, Agenda0, goal(C, N)),
-                          flaw_cost(Ctx, Adders, C, N, Cost)
+                          flaw_cost(Ctx, W, Adders, C, N, Cost)
                         ),
                 LCosts),
         min_cost_index(LCosts, I),
-        goal_flaw(Ctx, Agenda0, I, Flaw)
+        goal_flaw(Ctx, W, Agenda0, I, Flaw)
     ;   findall(Cost-t(I), member(Cost-I, TCosts), Ts),
         findall(Cost-g(I), member(Cost-I, GCosts), Gs),
         append(Ts, Gs, All),
@@ -2085,14 +2120,14 @@ conflict_first_flaw(Ctx, Plan, Threats, Effects, Flaw) :-
         ->  nth1(I, Threats, Threat, Others),
             Flaw = threat(Threat, Others)
         ;   Which = g(I),
-            goal_flaw(Ctx, Agenda0, I, Flaw)
+            goal_flaw(Ctx, W, Agenda0, I, Flaw)
         )
     ).
 
-goal_flaw(Ctx, Agenda0, I, goal(Goal, Kind, Agenda)) :-
+goal_flaw(Ctx, W, Agenda0, I, goal(Goal, Kind, Agenda)) :-
     nth1(I, Agenda0, Goal, Agenda),
     Goal = goal(C, _),
-    classify(Ctx, C, Kind).
+    agenda_kind(Ctx, W, C, Kind).
 
 %   The positions in the agenda of the goals of its newest step (the
 %   largest index, finish when it holds only goals of finish).
@@ -2108,15 +2143,15 @@ newest_step_goals(Agenda, Positions) :-
                ),
             Positions).
 
-select_flaw(Flaw, Ctx, Adders, Agenda0, Goal, Kind, Agenda) :-
+select_flaw(Flaw, Ctx, W, Adders, Agenda0, Goal, Kind, Agenda) :-
     findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
-                      flaw_cost(Ctx, Adders, C, N, Cost)
+                      flaw_cost(Ctx, W, Adders, C, N, Cost)
                     ),
             Costs),
     flaw_index(Flaw, Costs, Agenda0, I),
     nth1(I, Agenda0, Goal, Agenda),
     Goal = goal(C, _),
-    classify(Ctx, C, Kind).
+    agenda_kind(Ctx, W, C, Kind).
 
 flaw_index(lcfr, Costs, _, I) :-
     min_cost_index(Costs, I).
@@ -2150,8 +2185,8 @@ cost_less(A, B) :-
 %   many ways as it has reachable ground instances adding the condition,
 %   so a condition only a new step can achieve is not mistaken for a
 %   forced choice.
-flaw_cost(Ctx, Adders, C, N, Cost) :-
-    classify(Ctx, C, Kind),
+flaw_cost(Ctx, W, Adders, C, N, Cost) :-
+    agenda_kind(Ctx, W, C, Kind),
     (   Kind == fluent
     ->  aggregate_all(count, start_achiever(Ctx, C), FromStart),
         steps_having(Ctx, Adders, N, C, FromSteps),
@@ -2227,7 +2262,8 @@ action_effects_memo(Ctx, Relation, A, Es) :-
 %!  resolve_goal(+Kind, +Ctx, +DB, +Goal, +Plan0, -Plan, -New) is nondet.
 %
 %   New says what the refinement added, for threat detection:
-%   link(Link), step(Step, Link) or nothing.
+%   link(Link), step(Step, Link, Waiting) (Waiting: how many of the new
+%   step's open conditions are not fluents) or nothing.
 
 resolve_goal(fluent, Ctx, DB, goal(P, N), Plan0, Plan, New) :-
     Plan0 = plan(As0, Os0, Ls0, Agenda0, DC0),
@@ -2242,9 +2278,10 @@ resolve_goal(fluent, Ctx, DB, goal(P, N), Plan0, Plan, New) :-
         add_order(K, N, Os1, Os),
         Link = cl(K, P, N),
         add_conditions(Ctx, Ps, K, Agenda1, DC0, DC),
+        waiting_count(Ctx, Agenda1, NewWaiting),
         append(Agenda1, Agenda0, Agenda),
         Plan = plan([act(K, A)|As0], Os, [Link|Ls0], Agenda, DC),
-        New = step(K, Link)
+        New = step(K, Link, NewWaiting)
     ;   % an existing step
         member(act(M, A), As0),
         M \== N,
@@ -2328,34 +2365,39 @@ check_constraints([C|Cs0], Cs) :-
     add_constraint(C, Cs1, Cs),
     check_constraints(Cs0, Cs1).
 
-%!  propagate(+Ctx, +Plan0, -Plan) is nondet.
+%!  propagate(+Ctx, +Plan0, +Waiting0, -Plan, -Waiting) is nondet.
 %
 %   Check the constraints, then prove every waiting static relation or
 %   test that has few enough solutions, branching on them, until none is
-%   left that is cheap.
+%   left that is cheap.  Waiting0 and Waiting count the open conditions
+%   of Plan0 and Plan that are not fluents.
 
-propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), Plan) :-
+propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), W0, Plan, W) :-
     check_constraints(DC0, DC1),
     eager_solutions_limit(Limit),
-    (   select(goal(C, _), Agenda0, Agenda1),
+    (   W0 > 0,
+        select(goal(C, _), Agenda0, Agenda1),
         classify(Ctx, C, Kind),
         Kind \== fluent,
         condition_solutions(Ctx, Kind, C, Count, Sols),
         Count \== inf,
         Count =< Limit
     ->  member(C, Sols),
-        propagate(Ctx, plan(As, Os, Ls, Agenda1, DC1), Plan)
-    ;   member(act(_, A), As),
+        W1 is W0 - 1,
+        propagate(Ctx, plan(As, Os, Ls, Agenda1, DC1), W1, Plan, W)
+    ;   \+ ground(As),
+        member(act(_, A), As),
         \+ ground(A),
         step_instances(Ctx, A, DC1, Limit, Instances),
         \+ forall(member(I, Instances), I =@= A)
     ->  member(A, Instances),
-        propagate(Ctx, plan(As, Os, Ls, Agenda0, DC1), Plan)
+        propagate(Ctx, plan(As, Os, Ls, Agenda0, DC1), W0, Plan, W)
     ;   \+ ( ctx_prune(Ctx, true),
              member(act(_, A), As),
              no_effect_step(Ctx, A)
            ),
-        Plan = plan(As, Os, Ls, Agenda0, DC1)
+        Plan = plan(As, Os, Ls, Agenda0, DC1),
+        W = W0
     ).
 
 %   A ground step whose every effect leaves a state where it applies as
@@ -2597,7 +2639,7 @@ all_threats(Ctx, plan(As, Os, Ls, Agenda, DC), Threats) :-
 new_threats(_, nothing, _, []).
 new_threats(Ctx, link(L), Plan, Threats) :-
     findall(T, link_threat(Ctx, Plan, L, T), Threats).
-new_threats(Ctx, step(K, L), Plan, Threats) :-
+new_threats(Ctx, step(K, L, _), Plan, Threats) :-
     findall(T, link_threat(Ctx, Plan, L, T), Threats1),
     Plan = plan(As, Os, Ls, _, _),
     memberchk_step(K, As, Act),
@@ -2716,7 +2758,7 @@ separate([Act1-Q|Pairs], Act, P, DC0, DC) :-
 %   effects; forward_task/3 fails otherwise.
 
 forward_task(Ctx, Roots, ftask(Ops, Goal, S0, Atoms, Numbers, Goals)) :-
-    Roots = [node(plan([], _, [], Agenda, []), [], _)],
+    Roots = [node(plan([], _, [], Agenda, []), [], _, _)],
     maplist(ground_finish_fluent(Ctx), Agenda, Goals),
     ctx_start(Ctx, Start),
     assoc_to_values(Start, StateLists),

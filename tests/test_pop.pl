@@ -851,6 +851,15 @@ thread_results(Problems, Expected) :-
                                                  ),
                    Problems, Expected)).
 
+% a static relation with more solutions than are proved at once: the
+% slot of go(X) waits in the agenda
+pop_wait:preconditions(go(X), [slot(X), ready]).
+pop_wait:preconditions(prep, []).
+pop_wait:achieves(go(_), done).
+pop_wait:achieves(prep, ready).
+pop_wait:static(slot/1).
+pop_wait:slot(X) :- between(1, 20, X).
+
 %   The structures a search node carries, on small plans checked by hand.
 %   They are internal to pop.pl, so they are called module-qualified.
 
@@ -892,5 +901,28 @@ test(effects_of_a_new_step_merged_into_the_parents) :-
     pop:effects_index(achieves, E3, plan([], Ord, [], [], []), Index),
     pop:effect_step_bits(Ctx, Index, on(_, a), Bits),
     assertion(Bits == 4).
+
+test(waiting_conditions_counted_in_each_child, Ws == [0, [1], [1]]) :-
+    % done is a fluent; go(X) brings slot(X), whose 20 solutions are too
+    % many to prove at once, and ready: one waits; prep, for ready,
+    % brings none
+    initial_plan([done], P0),
+    pop:make_context(pop_wait, [], P0, Ctx),
+    pop:search_config([], Cfg),
+    once(pop:root_node(Ctx, P0, 10, Root)),
+    Root = node(_, _, _, W0),
+    findall(N1, pop:refine(Ctx, 10, Cfg, Root, N1), Level1),
+    findall(N2, ( member(N1, Level1),
+                  pop:refine(Ctx, 10, Cfg, N1, N2)
+                ),
+            Level2),
+    forall(member(node(plan(_, _, _, Agenda, _), _, _, W), [Root|Level1]),
+           (   pop:waiting_count(Ctx, Agenda, Count),
+               assertion(W == Count)
+           )),
+    maplist([node(_, _, _, W), W]>>true, Level1, Ws1),
+    maplist([node(_, _, _, W), W]>>true, Level2, Ws2),
+    sort(Ws2, Ws2Set),
+    Ws = [W0, Ws1, Ws2Set].
 
 :- end_tests(pop_node).
