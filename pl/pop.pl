@@ -1982,7 +1982,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
         ->  Plan = plan(As, Ord, Ls, Agenda, DC),
             orderings_out(Ord, Os),
             Outcome = found(plan(As, Os, Ls, Agenda, DC), counts(Expanded, Generated0))
-        ;   findall(Child, refine(Ctx, DB, Cfg, node(Plan, Threats, Effects, W), Child), Children),
+        ;   expand(Ctx, DB, Cfg, node(Plan, Threats, Effects, W), Children),
             length(Children, NC),
             Generated is Generated0 + NC,
             debug(cpop(search), 'expanded ~d: ~p, ~d children',
@@ -2022,18 +2022,100 @@ live_threats(Plan, Ctx, Threats0, Threats) :-
 %!  refine(+Ctx, +DB, +Cfg, +Node, -Child) is nondet.
 %
 %   Child resolves one flaw of Node, the one the strategy Cfg chooses
-%   (choose_flaw/5), with at most DB steps.
+%   (choose_flaw/4), with at most DB steps.
 
 refine(Ctx, DB, Cfg, Node, Child) :-
     choose_flaw(Cfg, Ctx, Node, Flaw),
-    resolve_flaw(Flaw, Ctx, DB, Node, Child).
+    resolve_flaw(Flaw, Ctx, DB, Node, Child0, Added),
+    child_effects(Ctx, Node, Added, Child0, Child).
 
-resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, Effects, W0),
-             node(Plan, Threats, Effects, W)) :-
+%   Children: the children of Node, refine/5's solutions, in order.
+%   They are collected by findall/3, which copies each; the child of a
+%   ground parent shares most of it (the steps, links, agenda and threats
+%   before the refinement's: resolve_goal/7 and resolve_threat/5 put
+%   what they add in front, and nothing of a ground plan is bound), so
+%   of such a child only what is new is copied (child_delta/4) and put
+%   in front of the parent's parts again (delta_child/5).  A ground plan
+%   has no open condition waiting to be proved (a ground static
+%   relation or test is proved at once), so propagate/5 removes none of
+%   the parent's.
+expand(Ctx, DB, Cfg, Node, Children) :-
+    choose_flaw(Cfg, Ctx, Node, Flaw),
+    Node = node(Plan, _, _, W),
+    (   W == 0,
+        ground(Plan)
+    ->  findall(Delta, ( resolve_flaw(Flaw, Ctx, DB, Node, Child, Added),
+                         child_delta(Flaw, Node, Child, Added, Delta)
+                       ),
+                Deltas),
+        maplist(delta_child(Ctx, Flaw, Node), Deltas, Children)
+    ;   findall(Child, ( resolve_flaw(Flaw, Ctx, DB, Node, Child0, Added),
+                         child_effects(Ctx, Node, Added, Child0, Child)
+                       ),
+                Children)
+    ).
+
+%   A child's effect index: its parent's, with the new step's merged in
+%   when Added is its index (`none` when it added no step).
+child_effects(Ctx, node(_, _, Effects0, _), Added, node(Plan, Threats, _, W),
+              node(Plan, Threats, Effects, W)) :-
+    (   Added == none
+    ->  Effects = Effects0
+    ;   plan_step_effects(Ctx, Added, Plan, Effects0, Effects)
+    ).
+
+%   Delta: what Child, of a ground parent, holds that its parent does
+%   not: delta(As, Ls, Agenda, Threats, Ord, DC, W, Added) with As, Ls,
+%   Agenda and Threats the elements in front of those it shares with
+%   its parent (or with the flaw: the agenda without the goal resolved,
+%   the threats without the one resolved).  A child whose lists do not
+%   end in the shared ones (none does today) is kept whole, as
+%   whole(Child).
+child_delta(Flaw, node(plan(As0, _, Ls0, Agenda0, _), Threats0, _, _),
+            node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W), Added, Delta) :-
+    flaw_shared(Flaw, Agenda0, Threats0, AgendaShared, ThreatsShared),
+    (   shared_tail(As, As0, NewAs),
+        shared_tail(Ls, Ls0, NewLs),
+        shared_tail(Agenda, AgendaShared, NewAgenda),
+        shared_tail(Threats, ThreatsShared, NewThreats)
+    ->  Delta = delta(NewAs, NewLs, NewAgenda, NewThreats, Ord, DC, W, Added)
+    ;   Delta = whole(node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W), Added)
+    ).
+
+%   The agenda and threats a child of Flaw shares.
+flaw_shared(threat(_, Threats), Agenda0, _, Agenda0, Threats).
+flaw_shared(goal(_, _, Agenda), _, Threats0, Agenda, Threats0).
+
+%   List is New in front of Shared, the very term (same_term/2).
+shared_tail(List, Shared, New) :-
+    (   same_term(List, Shared)
+    ->  New = []
+    ;   List = [X|Xs],
+        New = [X|New1],
+        shared_tail(Xs, Shared, New1)
+    ).
+
+delta_child(Ctx, Flaw, Node, Delta, Child) :-
+    Node = node(plan(As0, _, Ls0, Agenda0, _), Threats0, _, _),
+    (   Delta = delta(NewAs, NewLs, NewAgenda, NewThreats, Ord, DC, W, Added)
+    ->  flaw_shared(Flaw, Agenda0, Threats0, AgendaShared, ThreatsShared),
+        append(NewAs, As0, As),
+        append(NewLs, Ls0, Ls),
+        append(NewAgenda, AgendaShared, Agenda),
+        append(NewThreats, ThreatsShared, Threats),
+        Child0 = node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W)
+    ;   Delta = whole(Child0, Added)
+    ),
+    child_effects(Ctx, Node, Added, Child0, Child).
+
+%   Child is a node with Effects unbound (child_effects/5 fills it),
+%   Added the index of the step the refinement added, or `none`.
+resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, _, W0),
+             node(Plan, Threats, _, W), none) :-
     resolve_threat(Ctx, S, Link, Plan0, Plan1),
     propagate(Ctx, Plan1, W0, Plan, W).
-resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0, W0),
-             node(Plan, Threats, Effects, W)) :-
+resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, _, W0),
+             node(Plan, Threats, _, W), Added) :-
     Plan0 = plan(As, Os, Ls, _, DC),
     resolve_goal(Kind, Ctx, DB, Goal, plan(As, Os, Ls, Agenda1, DC), Plan1, New),
     (   Kind == fluent
@@ -2046,8 +2128,8 @@ resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0,
     ),
     propagate(Ctx, Plan1, W2, Plan, W),
     (   New = step(K, _, _)
-    ->  plan_step_effects(Ctx, K, Plan, Effects0, Effects)
-    ;   Effects = Effects0
+    ->  Added = K
+    ;   Added = none
     ),
     new_threats(Ctx, New, Plan, Threats1),
     append(Threats1, Threats0, Threats).

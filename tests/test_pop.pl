@@ -925,4 +925,41 @@ test(waiting_conditions_counted_in_each_child, Ws == [0, [1], [1]]) :-
     sort(Ws2, Ws2Set),
     Ws = [W0, Ws1, Ws2Set].
 
+test(children_of_a_ground_parent_share_its_lists) :-
+    % the Sussman anomaly, and a plan of pop_threats whose kill steps
+    % threaten the links for use's conditions, three levels: expand/5,
+    % which copies only what a child adds, gives the children refine/5
+    % gives, in order; a child's steps are its parent's, or a new step
+    % in front of them: the very term
+    node_state(S),
+    initial_plan([on(a, b), on(b, c)], Sussman),
+    Kills = plan([act(3, kill_m), act(2, kill_r), act(1, use)], [],
+                 [cl(1, g, finish), cl(2, k1, finish), cl(3, k2, finish)],
+                 [goal(r, 1), goal(m, 1)], []),
+    forall(member(Domain-State-P0, [blocks-S-Sussman, pop_threats-[r]-Kills]),
+           (   pop:make_context(Domain, State, P0, Ctx),
+               pop:search_config([], Cfg),
+               once(pop:root_node(Ctx, P0, 10, Root)),
+               foldl(expanded_level(Ctx, Cfg), [1, 2, 3], [Root], Last),
+               assertion(Last \== []),
+               pop:expand(Ctx, 10, Cfg, Root, Children),
+               Root = node(plan(As0, _, _, _, _), _, _, _),
+               forall(member(node(plan(As, _, _, _, _), _, _, _), Children),
+                      assertion(( same_term(As, As0)
+                                ; As = [_|Tail],
+                                  same_term(Tail, As0)
+                                )))
+           )).
+
 :- end_tests(pop_node).
+
+%   Level: the children of the nodes of Level0, each node's the same
+%   from expand/5 as from refine/5.
+expanded_level(Ctx, Cfg, _, Level0, Level) :-
+    foldl(expanded_node(Ctx, Cfg), Level0, [], Level).
+
+expanded_node(Ctx, Cfg, Node, Ns0, Ns) :-
+    pop:expand(Ctx, 10, Cfg, Node, Children),
+    findall(C, pop:refine(Ctx, 10, Cfg, Node, C), Copies),
+    assertion(Children =@= Copies),
+    append(Ns0, Children, Ns).
