@@ -2114,7 +2114,7 @@ resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, _, W0),
              node(Plan, Threats, _, W), none) :-
     resolve_threat(Ctx, S, Link, Plan0, Plan1),
     propagate(Ctx, Plan1, W0, Plan, W).
-resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, _, W0),
+resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0, W0),
              node(Plan, Threats, _, W), Added) :-
     Plan0 = plan(As, Os, Ls, _, DC),
     resolve_goal(Kind, Ctx, DB, Goal, plan(As, Os, Ls, Agenda1, DC), Plan1, New),
@@ -2131,7 +2131,8 @@ resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, _, W0),
     ->  Added = K
     ;   Added = none
     ),
-    new_threats(Ctx, New, Plan, Threats1),
+    Effects0 = effects(_, Dels0),
+    new_threats(Ctx, New, Plan, Dels0, Threats1),
     append(Threats1, Threats0, Threats).
 
 %!  choose_flaw(+Cfg, +Ctx, +Node, -Flaw) is det.
@@ -2270,7 +2271,7 @@ cost_less(A, B) :-
 flaw_cost(Ctx, W, Adders, C, N, Cost) :-
     agenda_kind(Ctx, W, C, Kind),
     (   Kind == fluent
-    ->  aggregate_all(count, start_achiever(Ctx, C), FromStart),
+    ->  start_achievers(Ctx, C, FromStart),
         steps_having(Ctx, Adders, N, C, FromSteps),
         new_step_count(Ctx, C, Steps),
         Cost is FromStart + FromSteps + Steps
@@ -2292,6 +2293,21 @@ new_step_count(Ctx, P, Count) :-
                               ),
                       Count)
     ;   Count = 0
+    ).
+
+%   Count: the atoms of Start that could support open condition P,
+%   memoised for a ground P (in the context's trie, under a key no
+%   domain goal has): LCFR asks for every open condition of every plan.
+start_achievers(Ctx, P, Count) :-
+    (   ground(P)
+    ->  ctx_memo(Ctx, Memo),
+        Key = '$pop_start_achievers'(P),
+        (   trie_lookup(Memo, Key, Count0)
+        ->  Count = Count0
+        ;   aggregate_all(count, start_achiever(Ctx, P), Count),
+            trie_insert(Memo, Key, Count)
+        )
+    ;   aggregate_all(count, start_achiever(Ctx, P), Count)
     ).
 
 %   An atom of Start that could support open condition P, without
@@ -2718,25 +2734,72 @@ all_threats(Ctx, plan(As, Os, Ls, Agenda, DC), Threats) :-
                ),
             Threats).
 
-new_threats(_, nothing, _, []).
-new_threats(Ctx, link(L), Plan, Threats) :-
-    findall(T, link_threat(Ctx, Plan, L, T), Threats).
-new_threats(Ctx, step(K, L, _), Plan, Threats) :-
-    findall(T, link_threat(Ctx, Plan, L, T), Threats1),
+%   The threats to what a refinement added (New, as resolve_goal/7
+%   says) in Plan, Dels the deletes index (plan_effects/3) of the
+%   parent's steps: the steps that threaten the new link, in the order
+%   of the steps, then the links the new step threatens, in the order
+%   of the links.  The same threats in the same order as link_threat/4
+%   and threatens/5 find, but a link's threateners come from the index,
+%   a bit test each, not a look at every step's deletes.
+new_threats(_, nothing, _, _, []).
+new_threats(Ctx, link(L), Plan, Dels, Threats) :-
+    link_threats(Ctx, Plan, Dels, L, Threats).
+new_threats(Ctx, step(K, L, _), Plan, Dels0, Threats) :-
     Plan = plan(As, Os, Ls, _, _),
     memberchk_step(K, As, Act),
     (   ctx_deletes(Ctx, false)
-    ->  Threats2 = []
-    ;   ground(Act)
-    ->  % the new step's deletes, looked up once for all the links
-        action_effects(Ctx, deletes, Act, Dels),
-        step_threats(Ls, Dels, K, Os, Threats2)
-    ;   findall(threat(K, L1), ( member(L1, Ls),
-                                 threatens(Ctx, Os, K, Act, L1)
-                               ),
-                Threats2)
-    ),
-    append(Threats1, Threats2, Threats).
+    ->  Threats = []
+    ;   relation_step_effects(Ctx, deletes, K, Act, Dels0, Dels),
+        link_threats(Ctx, Plan, Dels, L, Threats1),
+        (   ground(Act)
+        ->  % the new step's deletes, looked up once for all the links
+            action_effects(Ctx, deletes, Act, KDels),
+            step_threats(Ls, KDels, K, Os, Threats2)
+        ;   findall(threat(K, L1), ( member(L1, Ls),
+                                     threatens(Ctx, Os, K, Act, L1)
+                                   ),
+                    Threats2)
+        ),
+        append(Threats1, Threats2, Threats)
+    ).
+
+%   threat(S, L) for each step S of Plan, in order, that may come
+%   between the ends of link L and deletes what unifies with its
+%   fluent, Dels the steps' deletes index: the steps that delete it,
+%   less the link's ends, the steps before its producer and those after
+%   its consumer (possibly_between/4).
+link_threats(Ctx, plan(As, Ord, _, _, _), eff(Map, Lifted), cl(A, P, B), Threats) :-
+    (   ctx_deletes(Ctx, true)
+    ->  effect_step_bits(Ctx, index(deletes, Map, Lifted, Ord), P, Bits),
+        Ord = ord(Succ, Pred),
+        end_mask(A, Pred, MA),
+        end_mask(B, Succ, MB),
+        Candidates is Bits /\ \ (MA \/ MB),
+        steps_in_set(As, Candidates, cl(A, P, B), Threats)
+    ;   Threats = []
+    ).
+
+%   Mask: step N and the steps of its set in Sets (its predecessors or
+%   successors); none for start or finish.
+end_mask(N, Sets, Mask) :-
+    (   integer(N)
+    ->  arg(N, Sets, S),
+        Mask is S \/ (1 << N)
+    ;   Mask = 0
+    ).
+
+steps_in_set(As, Set, L, Threats) :-
+    (   Set =:= 0
+    ->  Threats = []
+    ;   As = [act(S, _)|As1],
+        (   getbit(Set, S) =:= 1
+        ->  Threats = [threat(S, L)|Threats1],
+            Set1 is Set /\ \ (1 << S)
+        ;   Threats = Threats1,
+            Set1 = Set
+        ),
+        steps_in_set(As1, Set1, L, Threats1)
+    ).
 
 %   threat(K, Link) for each link of Ls, in order, whose fluent unifies
 %   with one of Dels, the deletes of step K, and that K may come

@@ -951,6 +951,23 @@ test(children_of_a_ground_parent_share_its_lists) :-
                                 )))
            )).
 
+test(threats_to_a_new_link_from_the_deletes_index, Ts == [[threat(4, L), threat(2, L)], []]) :-
+    % steps 2 and 4 delete r, 3 does not: both threaten start -> r -> 1
+    % while unordered; with use (1) before both, neither does
+    L = cl(start, r, 1),
+    Steps = [act(4, kill_r), act(3, kill_m), act(2, kill_r), act(1, use)],
+    findall(T, ( member(Os, [[], [1 < 2, 1 < 4]]),
+                 P = plan(Steps, Os, [L], [], []),
+                 pop:make_context(pop_threats, [r], P, Ctx),
+                 pop:orderings_in(Steps, Os, Ord),
+                 Plan = plan(Steps, Ord, [L], [], []),
+                 pop:plan_effects(Ctx, Plan, effects(_, Dels)),
+                 pop:new_threats(Ctx, link(L), Plan, Dels, T),
+                 findall(T1, pop:link_threat(Ctx, Plan, L, T1), Scan),
+                 assertion(T == Scan)
+               ),
+            Ts).
+
 :- end_tests(pop_node).
 
 %   Level: the children of the nodes of Level0, each node's the same
