@@ -2698,24 +2698,30 @@ add_order(A, B, Ord0, Ord) :-
         arg(B, Succ0, SB0),
         Befores is PA0 \/ (1 << A),
         Afters is SB0 \/ (1 << B),
-        Succ0 =.. [s|S0],
-        Pred0 =.. [p|P0],
-        close_bits(S0, 1, Befores, Afters, S),
-        close_bits(P0, 1, Afters, Befores, P),
-        Succ =.. [s|S],
-        Pred =.. [p|P],
+        close_bits(Succ0, Befores, Afters, Succ),
+        close_bits(Pred0, Afters, Befores, Pred),
         Ord = ord(Succ, Pred)
     ).
 
-%   Every step I in Members gets the steps Bits added to its set.
-close_bits([], _, _, _, []).
-close_bits([B0|Bs0], I, Members, Bits, [B|Bs]) :-
-    (   getbit(Members, I) =:= 1
-    ->  B is B0 \/ Bits
-    ;   B = B0
-    ),
-    I1 is I + 1,
-    close_bits(Bs0, I1, Members, Bits, Bs).
+%   Sets is Sets0 with the steps Bits added to the set of every step
+%   in Members.  Sets is a fresh copy of Sets0, changed in place
+%   (setarg/3) at the members only, so the cost is one copy in C and a
+%   step per member, not a step per step of the plan; Sets0 is left as
+%   it was.
+close_bits(Sets0, Members, Bits, Sets) :-
+    duplicate_term(Sets0, Sets),
+    add_to_members(Members, Sets, Bits).
+
+add_to_members(Members, Sets, Bits) :-
+    (   Members =:= 0
+    ->  true
+    ;   I is lsb(Members),
+        arg(I, Sets, B0),
+        B is B0 \/ Bits,
+        setarg(I, Sets, B),
+        Rest is Members /\ (Members - 1),
+        add_to_members(Rest, Sets, Bits)
+    ).
 
 %   S can come between A and B.
 possibly_between(S, A, B, Os) :-
