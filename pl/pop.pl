@@ -520,7 +520,7 @@ plan_estimate(Domain0, State, Plan, Heuristic, H) :-
     Plan1 = plan(As, Ord, Ls, Agenda, DC),
     plan_effects(Ctx, Plan1, Effects),
     waiting_count(Ctx, Agenda, W),
-    plan_h(Ctx, Heuristic, node(Plan1, [], Effects, W), H).
+    plan_h(Ctx, Heuristic, node(Plan1, [], Effects, W, _), H).
 
 %!  pddl_search_options(-Options) is det.
 %
@@ -1551,10 +1551,10 @@ fluent_cost(Ctx, P, Cost) :-
 %   would cost as little as its cheapest instance anywhere, and a plan
 %   of lifted steps would look almost done.  A lifted step with no
 %   reachable instance fails the plan.  Node is node(Plan, _, Effects,
-%   Waiting), as a search node holds it (the plan's effect index and
+%   Waiting, _), as a search node holds it (the plan's effect index and
 %   the number of its open conditions that are not fluents).
 
-plan_h(Ctx, Heur, node(Plan, _, Effects, W), H) :-
+plan_h(Ctx, Heur, node(Plan, _, Effects, W, _), H) :-
     Plan = plan(As, _, _, Agenda0, _),
     (   Heur == add
     ->  Agenda = Agenda0
@@ -1855,7 +1855,7 @@ goal_cost(Ctx, W, goal(P, _), H0, H) :-
 %   parent's, less the condition resolved or proved, plus the new
 %   step's: with none waiting, no open condition need be classified.
 
-root_node(Ctx, Plan0, DB, node(Plan, Threats, Effects, W)) :-
+root_node(Ctx, Plan0, DB, node(Plan, Threats, Effects, W, Key)) :-
     Plan0 = plan(As, Os, Ls, Agenda0, DC0),
     check_constraints(DC0, DC1),
     normalise_agenda(Ctx, Agenda0, DC1, Agenda1, DC2),
@@ -1865,7 +1865,8 @@ root_node(Ctx, Plan0, DB, node(Plan, Threats, Effects, W)) :-
     length(As, NA),
     NA =< DB,
     all_threats(Ctx, Plan, Threats),
-    plan_effects(Ctx, Plan, Effects).
+    plan_effects(Ctx, Plan, Effects),
+    plan_key(Ctx, Plan, Key).
 
 %   W: the goals of Agenda that are not fluents.
 waiting_count(Ctx, Agenda, W) :-
@@ -1895,8 +1896,7 @@ normalise_agenda(Ctx, [goal(C, N)|Gs], DC0, Agenda, DC) :-
 %   tie-break (h, or the work: the open conditions and threats still to
 %   resolve), and among equals the newest first.
 push_node(Ctx, Cfg, Seen, Node, Heap0-Seq0, Heap-Seq) :-
-    Node = node(Plan, Threats, _, _),
-    plan_key(Plan, Key),
+    Node = node(Plan, Threats, _, _, Key),
     add_nb_set(Key, Seen, New),
     cfg_heuristic(Cfg, Heur),
     (   New == true,
@@ -1959,10 +1959,141 @@ action_cost(Ctx, A, Cost) :-
     ;   Cost = 1
     ).
 
-%   The key of a plan in the set of plans seen: the SHA1 of its variant,
-%   leaving out the predecessor sets, which the successor sets determine.
-plan_key(plan(As, ord(Succ, _), Ls, Agenda, DC), Key) :-
-    variant_sha1(key(As, Succ, Ls, Agenda, DC), Key).
+                 /*******************************
+                 *        DUPLICATE KEYS        *
+                 *******************************/
+
+%   A plan's key in the set of plans seen.  Two plans have equal keys
+%   exactly when they are variants of each other, leaving out the
+%   predecessor sets (the successor sets determine them): the same
+%   steps, links, agenda and constraints, as lists, and orderings.
+%
+%   A ground plan without constraints (every plan of a ground task once
+%   its steps are grounded) has an exact key, not a hash:
+%   keys(AsDigits, LsDigits, AgendaDigits, Succ).  Each list is one
+%   integer whose digits, from the lowest, are its elements from the
+%   head, every digit of a fixed width and never 0 (plan_digit/4: step
+%   indices, and numbers for the terms, term_number/3 numbering each
+%   distinct ground action or fluent of the call from 1), so an integer
+%   is the digits of exactly one list: equal keys are equal plans, no
+%   collision to check.  A child's key is its parent's edited where the
+%   refinement changed the plan (edited_key/8): a new step, link or
+%   goal goes in front, a shift and an or; the resolved goal is cut out
+%   at its digit.  What it costs does not grow with the plan, where
+%   hashing the plan's term does.
+%
+%   Any other plan (with variables or constraints, or a step index or a
+%   term number too large for its field) is keyed by the SHA1 of its
+%   variant (variant_sha1/2), as exact as SHA1.  Groundness is the same
+%   for variants, and a digit key is a function of the plan, so the two
+%   kinds of key never stand for the same plan.
+
+plan_key(Ctx, Plan, Key) :-
+    (   digit_key(Ctx, Plan, Key0)
+    ->  Key = Key0
+    ;   Plan = plan(As, ord(Succ, _), Ls, Agenda, DC),
+        variant_sha1(key(As, Succ, Ls, Agenda, DC), Key)
+    ).
+
+digit_key(Ctx, Plan, keys(HAs, HLs, HAg, Succ)) :-
+    Plan = plan(As, ord(Succ, _), Ls, Agenda, []),
+    ground(Plan),
+    list_digits(As, Ctx, step, 0, HAs),
+    list_digits(Ls, Ctx, link, 0, HLs),
+    list_digits(Agenda, Ctx, goal, 0, HAg).
+
+%   H: the digits of the elements of Kind of List in front of (below)
+%   the digits H0, the list's head lowest.
+list_digits([], _, _, H, H).
+list_digits([E|Es], Ctx, Kind, H0, H) :-
+    list_digits(Es, Ctx, Kind, H0, H1),
+    plan_digit(Ctx, Kind, E, D),
+    digit_width(Kind, Width),
+    H is D \/ (H1 << Width).
+
+%   Key: the key of Plan, the child of a ground parent with key Key0
+%   through Flaw, which put NewAs, NewLs and NewAgenda in front of the
+%   parent's lists (child_delta/5); fails unless the parent has a digit
+%   key and the child is ground without constraints (the parent's part
+%   is ground, so the new elements tell).
+edited_key(Ctx, Key0, Flaw, NewAs, NewLs, NewAgenda, Plan, keys(HAs, HLs, HAg, Succ)) :-
+    Key0 = keys(HAs0, HLs0, HAg0, _),
+    Plan = plan(_, ord(Succ, _), _, _, []),
+    ground(NewAs-NewLs-NewAgenda),
+    list_digits(NewAs, Ctx, step, HAs0, HAs),
+    list_digits(NewLs, Ctx, link, HLs0, HLs),
+    (   Flaw = goal(_, _, _, I)
+    ->  digit_width(goal, GW),
+        cut_digit(HAg0, GW, I, HAg1)
+    ;   HAg1 = HAg0
+    ),
+    list_digits(NewAgenda, Ctx, goal, HAg1, HAg).
+
+%   H: H0 without its I-th digit (of Width bits) from the lowest.
+cut_digit(H0, Width, I, H) :-
+    LowBits is Width*(I - 1),
+    H is (H0 /\ ((1 << LowBits) - 1)) \/ ((H0 >> (LowBits + Width)) << LowBits).
+
+%   A digit: step indices (`start` and `finish` are 0) in the low
+%   fields of index_bits/1 each, a term's number above them: a step its
+%   index, a goal its step's, a link both ends'.  A width is
+%   number_bits/1 plus index_bits/1 per index.
+digit_width(step, 48).
+digit_width(goal, 48).
+digit_width(link, 68).
+
+%   Step indices below 2^20, a million steps; distinct ground actions
+%   and fluents of one call below 2^28.
+index_bits(20).
+number_bits(28).
+
+plan_digit(Ctx, step, act(K, A), D) :-
+    index_field(K, KD),
+    number_field(Ctx, A, N),
+    index_bits(IB),
+    D is (N << IB) \/ KD.
+plan_digit(Ctx, link, cl(From, P, To), D) :-
+    index_field(From, FD),
+    index_field(To, TD),
+    number_field(Ctx, P, N),
+    index_bits(IB),
+    D is (((N << IB) \/ FD) << IB) \/ TD.
+plan_digit(Ctx, goal, goal(C, M), D) :-
+    index_field(M, MD),
+    number_field(Ctx, C, N),
+    index_bits(IB),
+    D is (N << IB) \/ MD.
+
+index_field(start, 0).
+index_field(finish, 0).
+index_field(K, K) :-
+    integer(K),
+    index_bits(IB),
+    K < (1 << IB).
+
+number_field(Ctx, T, N) :-
+    term_number(Ctx, T, N),
+    number_bits(NB),
+    N < (1 << NB).
+
+%!  term_number(+Ctx, +Term, -N) is det.
+%
+%   N numbers the ground Term among the terms numbered in this call,
+%   from 1, one number for each distinct term (kept in the context's
+%   trie, under keys no domain goal has).
+
+term_number(Ctx, T, N) :-
+    ctx_memo(Ctx, Memo),
+    (   trie_lookup(Memo, '$pop_number'(T), N0)
+    ->  N = N0
+    ;   (   trie_lookup(Memo, '$pop_numbers', Last)
+        ->  true
+        ;   Last = 0
+        ),
+        N is Last + 1,
+        trie_update(Memo, '$pop_numbers', N),
+        trie_insert(Memo, '$pop_number'(T), N)
+    ).
 
 search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     Limits = limits(DB, _, _, _),
@@ -1974,7 +2105,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     (   search_stops(Empty, Heap0, Seq0, Limits, Counts0, Outcome0)
     ->  Outcome = Outcome0
     ;   get_from_heap(Heap0, _, Node, Heap1),
-        Node = node(Plan, Threats0, Effects, W),
+        Node = node(Plan, Threats0, Effects, W, Key),
         live_threats(Plan, Ctx, Threats0, Threats),
         Expanded is Expanded0 + 1,
         (   Threats == [],
@@ -1982,7 +2113,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
         ->  Plan = plan(As, Ord, Ls, Agenda, DC),
             orderings_out(Ord, Os),
             Outcome = found(plan(As, Os, Ls, Agenda, DC), counts(Expanded, Generated0))
-        ;   expand(Ctx, DB, Cfg, node(Plan, Threats, Effects, W), Children),
+        ;   expand(Ctx, DB, Cfg, node(Plan, Threats, Effects, W, Key), Children),
             length(Children, NC),
             Generated is Generated0 + NC,
             debug(cpop(search), 'expanded ~d: ~p, ~d children',
@@ -2027,7 +2158,8 @@ live_threats(Plan, Ctx, Threats0, Threats) :-
 refine(Ctx, DB, Cfg, Node, Child) :-
     choose_flaw(Cfg, Ctx, Node, Flaw),
     resolve_flaw(Flaw, Ctx, DB, Node, Child0, Added),
-    child_effects(Ctx, Node, Added, Child0, Child).
+    child_effects(Ctx, Node, Added, Child0, Child1),
+    keyed_child(Ctx, Child1, Child).
 
 %   Children: the children of Node, refine/5's solutions, in order.
 %   They are collected by findall/3, which copies each; the child of a
@@ -2041,7 +2173,7 @@ refine(Ctx, DB, Cfg, Node, Child) :-
 %   the parent's.
 expand(Ctx, DB, Cfg, Node, Children) :-
     choose_flaw(Cfg, Ctx, Node, Flaw),
-    Node = node(Plan, _, _, W),
+    Node = node(Plan, _, _, W, _),
     (   W == 0,
         ground(Plan)
     ->  findall(Delta, ( resolve_flaw(Flaw, Ctx, DB, Node, Child, Added),
@@ -2050,15 +2182,19 @@ expand(Ctx, DB, Cfg, Node, Children) :-
                 Deltas),
         maplist(delta_child(Ctx, Flaw, Node), Deltas, Children)
     ;   findall(Child, ( resolve_flaw(Flaw, Ctx, DB, Node, Child0, Added),
-                         child_effects(Ctx, Node, Added, Child0, Child)
+                         child_effects(Ctx, Node, Added, Child0, Child1),
+                         keyed_child(Ctx, Child1, Child)
                        ),
                 Children)
     ).
 
+keyed_child(Ctx, node(Plan, Threats, Effects, W, _), node(Plan, Threats, Effects, W, Key)) :-
+    plan_key(Ctx, Plan, Key).
+
 %   A child's effect index: its parent's, with the new step's merged in
 %   when Added is its index (`none` when it added no step).
-child_effects(Ctx, node(_, _, Effects0, _), Added, node(Plan, Threats, _, W),
-              node(Plan, Threats, Effects, W)) :-
+child_effects(Ctx, node(_, _, Effects0, _, _), Added, node(Plan, Threats, _, W, Key),
+              node(Plan, Threats, Effects, W, Key)) :-
     (   Added == none
     ->  Effects = Effects0
     ;   plan_step_effects(Ctx, Added, Plan, Effects0, Effects)
@@ -2071,20 +2207,20 @@ child_effects(Ctx, node(_, _, Effects0, _), Added, node(Plan, Threats, _, W),
 %   the threats without the one resolved).  A child whose lists do not
 %   end in the shared ones (none does today) is kept whole, as
 %   whole(Child).
-child_delta(Flaw, node(plan(As0, _, Ls0, Agenda0, _), Threats0, _, _),
-            node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W), Added, Delta) :-
+child_delta(Flaw, node(plan(As0, _, Ls0, Agenda0, _), Threats0, _, _, _),
+            node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W, _), Added, Delta) :-
     flaw_shared(Flaw, Agenda0, Threats0, AgendaShared, ThreatsShared),
     (   shared_tail(As, As0, NewAs),
         shared_tail(Ls, Ls0, NewLs),
         shared_tail(Agenda, AgendaShared, NewAgenda),
         shared_tail(Threats, ThreatsShared, NewThreats)
     ->  Delta = delta(NewAs, NewLs, NewAgenda, NewThreats, Ord, DC, W, Added)
-    ;   Delta = whole(node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W), Added)
+    ;   Delta = whole(node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W, _), Added)
     ).
 
 %   The agenda and threats a child of Flaw shares.
 flaw_shared(threat(_, Threats), Agenda0, _, Agenda0, Threats).
-flaw_shared(goal(_, _, Agenda), _, Threats0, Agenda, Threats0).
+flaw_shared(goal(_, _, Agenda, _), _, Threats0, Agenda, Threats0).
 
 %   List is New in front of Shared, the very term (same_term/2).
 shared_tail(List, Shared, New) :-
@@ -2096,26 +2232,32 @@ shared_tail(List, Shared, New) :-
     ).
 
 delta_child(Ctx, Flaw, Node, Delta, Child) :-
-    Node = node(plan(As0, _, Ls0, Agenda0, _), Threats0, _, _),
+    Node = node(plan(As0, _, Ls0, Agenda0, _), Threats0, _, _, Key0),
     (   Delta = delta(NewAs, NewLs, NewAgenda, NewThreats, Ord, DC, W, Added)
     ->  flaw_shared(Flaw, Agenda0, Threats0, AgendaShared, ThreatsShared),
         append(NewAs, As0, As),
         append(NewLs, Ls0, Ls),
         append(NewAgenda, AgendaShared, Agenda),
         append(NewThreats, ThreatsShared, Threats),
-        Child0 = node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W)
-    ;   Delta = whole(Child0, Added)
+        Plan = plan(As, Ord, Ls, Agenda, DC),
+        (   edited_key(Ctx, Key0, Flaw, NewAs, NewLs, NewAgenda, Plan, Key1)
+        ->  Key = Key1
+        ;   plan_key(Ctx, Plan, Key)
+        ),
+        Child0 = node(Plan, Threats, _, W, Key)
+    ;   Delta = whole(Child1, Added),
+        keyed_child(Ctx, Child1, Child0)
     ),
     child_effects(Ctx, Node, Added, Child0, Child).
 
 %   Child is a node with Effects unbound (child_effects/5 fills it),
 %   Added the index of the step the refinement added, or `none`.
-resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, _, W0),
-             node(Plan, Threats, _, W), none) :-
+resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, _, W0, _),
+             node(Plan, Threats, _, W, _), none) :-
     resolve_threat(Ctx, S, Link, Plan0, Plan1),
     propagate(Ctx, Plan1, W0, Plan, W).
-resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0, W0),
-             node(Plan, Threats, _, W), Added) :-
+resolve_flaw(goal(Goal, Kind, Agenda1, _), Ctx, DB, node(Plan0, Threats0, Effects0, W0, _),
+             node(Plan, Threats, _, W, _), Added) :-
     Plan0 = plan(As, Os, Ls, _, DC),
     resolve_goal(Kind, Ctx, DB, Goal, plan(As, Os, Ls, Agenda1, DC), Plan1, New),
     (   Kind == fluent
@@ -2138,7 +2280,7 @@ resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0,
 %!  choose_flaw(+Cfg, +Ctx, +Node, -Flaw) is det.
 %
 %   The flaw the strategy works on: threat(Threat, OtherThreats) or
-%   goal(Goal, Kind, OtherGoals).  With `lcfr` and `zlifo` a threat
+%   goal(Goal, Kind, OtherGoals, I), Goal the I-th of the agenda.  With `lcfr` and `zlifo` a threat
 %   comes first (the first one found, or with threat_order(lr) the one
 %   with the fewest resolutions), then an open condition as the flaw
 %   order says.  With `lcfr_loc_conf` (VHPOP's LCFR-Loc-Conf,
@@ -2148,7 +2290,7 @@ resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, node(Plan0, Threats0, Effects0,
 %   equals; with none of them, the open condition of the newest step
 %   (the local ones) with the fewest refinements.
 
-choose_flaw(Cfg, Ctx, node(Plan, Threats, Effects, W), Flaw) :-
+choose_flaw(Cfg, Ctx, node(Plan, Threats, Effects, W, _), Flaw) :-
     cfg_flaw_order(Cfg, Order),
     (   Order == lcfr_loc_conf
     ->  conflict_first_flaw(Ctx, Plan, Threats, Effects, W, Flaw)
@@ -2163,8 +2305,8 @@ choose_flaw(Cfg, Ctx, node(Plan, Threats, Effects, W), Flaw) :-
         )
     ;   Plan = plan(_, _, _, Agenda0, _),
         effects_index(achieves, Effects, Plan, Adders),
-        select_flaw(Order, Ctx, W, Adders, Agenda0, Goal, Kind, Agenda),
-        Flaw = goal(Goal, Kind, Agenda)
+        select_flaw(Order, Ctx, W, Adders, Agenda0, I, Goal, Kind, Agenda),
+        Flaw = goal(Goal, Kind, Agenda, I)
     ).
 
 %   Cost-I for each threat: its number of resolutions.
@@ -2207,7 +2349,7 @@ conflict_first_flaw(Ctx, Plan, Threats, Effects, W, Flaw) :-
         )
     ).
 
-goal_flaw(Ctx, W, Agenda0, I, goal(Goal, Kind, Agenda)) :-
+goal_flaw(Ctx, W, Agenda0, I, goal(Goal, Kind, Agenda, I)) :-
     nth1(I, Agenda0, Goal, Agenda),
     Goal = goal(C, _),
     agenda_kind(Ctx, W, C, Kind).
@@ -2226,7 +2368,7 @@ newest_step_goals(Agenda, Positions) :-
                ),
             Positions).
 
-select_flaw(Flaw, Ctx, W, Adders, Agenda0, Goal, Kind, Agenda) :-
+select_flaw(Flaw, Ctx, W, Adders, Agenda0, I, Goal, Kind, Agenda) :-
     findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
                       flaw_cost(Ctx, W, Adders, C, N, Cost)
                     ),
@@ -2749,14 +2891,13 @@ all_threats(Ctx, plan(As, Os, Ls, Agenda, DC), Threats) :-
 %   a bit test each, not a look at every step's deletes.
 new_threats(_, nothing, _, _, []).
 new_threats(Ctx, link(L), Plan, Dels, Threats) :-
-    link_threats(Ctx, Plan, Dels, L, Threats).
-new_threats(Ctx, step(K, L, _), Plan, Dels0, Threats) :-
+    link_threats(Ctx, Plan, Dels, none, L, Threats).
+new_threats(Ctx, step(K, L, _), Plan, Dels, Threats) :-
     Plan = plan(As, Os, Ls, _, _),
     memberchk_step(K, As, Act),
     (   ctx_deletes(Ctx, false)
     ->  Threats = []
-    ;   relation_step_effects(Ctx, deletes, K, Act, Dels0, Dels),
-        link_threats(Ctx, Plan, Dels, L, Threats1),
+    ;   link_threats(Ctx, Plan, Dels, act(K, Act), L, Threats1),
         (   ground(Act)
         ->  % the new step's deletes, looked up once for all the links
             action_effects(Ctx, deletes, Act, KDels),
@@ -2771,12 +2912,18 @@ new_threats(Ctx, step(K, L, _), Plan, Dels0, Threats) :-
 
 %   threat(S, L) for each step S of Plan, in order, that may come
 %   between the ends of link L and deletes what unifies with its
-%   fluent, Dels the steps' deletes index: the steps that delete it,
-%   less the link's ends, the steps before its producer and those after
-%   its consumer (possibly_between/4).
-link_threats(Ctx, plan(As, Ord, _, _, _), eff(Map, Lifted), cl(A, P, B), Threats) :-
+%   fluent, Dels the deletes index of the steps but New (a new step
+%   act(K, Action), or `none`): the steps that delete it, less the
+%   link's ends, the steps before its producer and those after its
+%   consumer (possibly_between/4).
+link_threats(Ctx, plan(As, Ord, _, _, _), eff(Map, Lifted), New, cl(A, P, B), Threats) :-
     (   ctx_deletes(Ctx, true)
-    ->  effect_step_bits(Ctx, index(deletes, Map, Lifted, Ord), P, Bits),
+    ->  effect_step_bits(Ctx, index(deletes, Map, Lifted, Ord), P, Bits0),
+        (   New = act(K, Act),
+            has_effect(Ctx, deletes, Act, P)
+        ->  Bits is Bits0 \/ (1 << K)
+        ;   Bits = Bits0
+        ),
         Ord = ord(Succ, Pred),
         end_mask(A, Pred, MA),
         end_mask(B, Succ, MB),
@@ -2909,7 +3056,7 @@ separate([Act1-Q|Pairs], Act, P, DC0, DC) :-
 %   effects; forward_task/3 fails otherwise.
 
 forward_task(Ctx, Roots, ftask(Ops, Goal, S0, Atoms, Numbers, Goals)) :-
-    Roots = [node(plan([], _, [], Agenda, []), [], _, _)],
+    Roots = [node(plan([], _, [], Agenda, []), [], _, _, _)],
     maplist(ground_finish_fluent(Ctx), Agenda, Goals),
     ctx_start(Ctx, Start),
     assoc_to_values(Start, StateLists),

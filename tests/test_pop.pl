@@ -910,18 +910,18 @@ test(waiting_conditions_counted_in_each_child, Ws == [0, [1], [1]]) :-
     pop:make_context(pop_wait, [], P0, Ctx),
     pop:search_config([], Cfg),
     once(pop:root_node(Ctx, P0, 10, Root)),
-    Root = node(_, _, _, W0),
+    Root = node(_, _, _, W0, _),
     findall(N1, pop:refine(Ctx, 10, Cfg, Root, N1), Level1),
     findall(N2, ( member(N1, Level1),
                   pop:refine(Ctx, 10, Cfg, N1, N2)
                 ),
             Level2),
-    forall(member(node(plan(_, _, _, Agenda, _), _, _, W), [Root|Level1]),
+    forall(member(node(plan(_, _, _, Agenda, _), _, _, W, _), [Root|Level1]),
            (   pop:waiting_count(Ctx, Agenda, Count),
                assertion(W == Count)
            )),
-    maplist([node(_, _, _, W), W]>>true, Level1, Ws1),
-    maplist([node(_, _, _, W), W]>>true, Level2, Ws2),
+    maplist([node(_, _, _, W, _), W]>>true, Level1, Ws1),
+    maplist([node(_, _, _, W, _), W]>>true, Level2, Ws2),
     sort(Ws2, Ws2Set),
     Ws = [W0, Ws1, Ws2Set].
 
@@ -943,8 +943,8 @@ test(children_of_a_ground_parent_share_its_lists) :-
                foldl(expanded_level(Ctx, Cfg), [1, 2, 3], [Root], Last),
                assertion(Last \== []),
                pop:expand(Ctx, 10, Cfg, Root, Children),
-               Root = node(plan(As0, _, _, _, _), _, _, _),
-               forall(member(node(plan(As, _, _, _, _), _, _, _), Children),
+               Root = node(plan(As0, _, _, _, _), _, _, _, _),
+               forall(member(node(plan(As, _, _, _, _), _, _, _, _), Children),
                       assertion(( same_term(As, As0)
                                 ; As = [_|Tail],
                                   same_term(Tail, As0)
@@ -968,7 +968,57 @@ test(threats_to_a_new_link_from_the_deletes_index, Ts == [[threat(4, L), threat(
                ),
             Ts).
 
+test(digit_key_by_hand) :-
+    % terms are numbered as first met, from each list's end: use 1,
+    % kill_r 2, g 3, r 4, m 5; a digit is the number above the step
+    % indices (20 bits each, start and finish 0); the head is the lowest
+    Steps = [act(2, kill_r), act(1, use)],
+    P = plan(Steps, [], [cl(start, r, 1), cl(1, g, finish)], [goal(m, 1)], []),
+    pop:make_context(pop_threats, [r], P, Ctx),
+    pop:orderings_in(Steps, [], Ord),
+    pop:plan_key(Ctx, plan(Steps, Ord, [cl(start, r, 1), cl(1, g, finish)], [goal(m, 1)], []),
+                 keys(HAs, HLs, HAg, Succ)),
+    % (<< is also pop's static-relation operator: parenthesised)
+    assertion(HAs =:= ((2 << 20) \/ 2) \/ (((1 << 20) \/ 1) << 48)),
+    assertion(HLs =:= ((4 << 40) \/ 1) \/ (((3 << 40) \/ (1 << 20)) << 68)),
+    assertion(HAg =:= (5 << 20) \/ 1),
+    assertion(Succ == s(0, 0)).
+
+test(keys_tell_plans_apart_up_to_renaming) :-
+    % ground plans: digit keys, equal for an equal plan, different when a
+    % step index, a link's order or a goal differs; plans with variables:
+    % SHA1 keys, equal for a renaming, different for another plan
+    P1 = plan([act(2, kill_r), act(1, use)], [], [cl(start, r, 1), cl(1, g, finish)],
+              [goal(m, 1)], []),
+    Others = [plan([act(3, kill_r), act(1, use)], [], [cl(start, r, 1), cl(1, g, finish)],
+                   [goal(m, 1)], []),
+              plan([act(2, kill_r), act(1, use)], [], [cl(1, g, finish), cl(start, r, 1)],
+                   [goal(m, 1)], []),
+              plan([act(2, kill_r), act(1, use)], [], [cl(start, r, 1), cl(1, g, finish)],
+                   [goal(m, finish)], [])],
+    pop:make_context(pop_threats, [r], P1, Ctx),
+    maplist(node_key(Ctx), [P1, P1|Others], [K1, K1Again|OtherKeys]),
+    assertion(K1 = keys(_, _, _, _)),
+    assertion(K1 == K1Again),
+    forall(member(K, OtherKeys), assertion(K \== K1)),
+    sort(OtherKeys, Distinct),
+    assertion(length(Distinct, 3)),
+    L1 = plan([act(1, move(X, Y, table))], [], [cl(1, on(X, table), finish)],
+              [goal(on(X, Y), 1)], [X \= Y]),
+    copy_term(L1, L2),
+    L3 = plan([act(1, move(X, X, table))], [], [cl(1, on(X, table), finish)],
+              [goal(on(X, X), 1)], []),
+    node_context(L1, BCtx),
+    maplist(node_key(BCtx), [L1, L2, L3], [S1, S2, S3]),
+    assertion(atom(S1)),
+    assertion(S1 == S2),
+    assertion(S1 \== S3).
+
 :- end_tests(pop_node).
+
+node_key(Ctx, plan(As, Os, Ls, Agenda, DC), Key) :-
+    pop:orderings_in(As, Os, Ord),
+    pop:plan_key(Ctx, plan(As, Ord, Ls, Agenda, DC), Key).
 
 %   Level: the children of the nodes of Level0, each node's the same
 %   from expand/5 as from refine/5.
