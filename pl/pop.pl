@@ -22,7 +22,6 @@
                                 assoc_to_values/2]).
 :- use_module(library(aggregate), [aggregate_all/3]).
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
-:- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
 :- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
@@ -547,7 +546,8 @@ pddl_portfolio([ [search(forward), slice(100000)],
 
 %   run(Cfg, Heap, Seq, Seen, Counts): one strategy's search, its open
 %   list holding the roots.  Each strategy has its own set of plans
-%   seen: a plan one strategy has queued is not thereby done for another.
+%   seen, a trie of their keys (plan_key/3): a plan one strategy has
+%   queued is not thereby done for another.
 %   A forward run (search(forward)) keeps fseen(Task, Reached, Closed)
 %   in the place of Seen (see "Forward chaining"); one whose task does not
 %   apply to the plan is left out.
@@ -561,7 +561,7 @@ start_run(Ctx, Roots, Options, Strategy, Runs0, Runs) :-
         ;   Runs0 = Runs
         )
     ;   empty_heap(Heap0),
-        empty_nb_set(Seen),
+        trie_new(Seen),
         foldl(push_node(Ctx, Cfg, Seen), Roots, Heap0-0, Heap-Seq),
         length(Roots, NRoots),
         Runs0 = [run(Cfg, Heap, Seq, Seen, counts(0, NRoots))|Runs]
@@ -1897,9 +1897,8 @@ normalise_agenda(Ctx, [goal(C, N)|Gs], DC0, Agenda, DC) :-
 %   resolve), and among equals the newest first.
 push_node(Ctx, Cfg, Seen, Node, Heap0-Seq0, Heap-Seq) :-
     Node = node(Plan, Threats, _, _, Key),
-    add_nb_set(Key, Seen, New),
     cfg_heuristic(Cfg, Heur),
-    (   New == true,
+    (   trie_insert(Seen, Key),
         plan_h(Ctx, Heur, Node, H)
     ->  plan_cost(Ctx, Plan, G),
         cfg_search(Cfg, Search),
