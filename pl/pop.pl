@@ -2166,15 +2166,15 @@ refine(Ctx, DB, Cfg, Node, Child) :-
 %   before the refinement's: resolve_goal/7 and resolve_threat/5 put
 %   what they add in front, and nothing of a ground plan is bound), so
 %   of such a child only what is new is copied (child_delta/4) and put
-%   in front of the parent's parts again (delta_child/5).  A ground plan
-%   has no open condition waiting to be proved (a ground static
-%   relation or test is proved at once), so propagate/5 removes none of
-%   the parent's.
+%   in front of the parent's parts again (delta_child/5).  A plan with a
+%   digit key is ground (plan_key/3), and a ground plan has no open
+%   condition waiting to be proved (a ground static relation or test is
+%   proved at once), so propagate/5 removes none of the parent's.
 expand(Ctx, DB, Cfg, Node, Children) :-
     choose_flaw(Cfg, Ctx, Node, Flaw),
-    Node = node(Plan, _, _, W, _),
+    Node = node(_, _, _, W, Key),
     (   W == 0,
-        ground(Plan)
+        Key = keys(_, _, _, _)
     ->  findall(Delta, ( resolve_flaw(Flaw, Ctx, DB, Node, Child, Added),
                          child_delta(Flaw, Node, Child, Added, Delta)
                        ),
