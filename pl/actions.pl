@@ -16,7 +16,8 @@
 :- use_module(field_grid, [cell_center/3, field_geometry/2, clamp_to_field/4,
                            centro_arco_contrario/2]).
 :- use_module(perceptions, [team_robot/3, robot_name/2, robot_x/2, robot_y/2,
-                            robot_theta/2, robot_vx/2, robot_vy/2]).
+                            robot_theta/2, robot_vx/2, robot_vy/2,
+                            robot_omega/2]).
 
 /** <module> Actions: intentions turned into wheel speeds
 
@@ -50,7 +51,10 @@ drives through, so the ball leaves on that line even when the robot
 stood off it (a penalty kick's kicker stands on the goal's axis). The
 target is the point of the goal mouth, 3 cm inside a post or its
 centre, farthest from every opponent where it stands and where its
-heading takes it first (shot_target/3).
+heading takes it first (shot_target/3). In the own penalty kick, against
+a goalkeeper that turns to slide along its line, the strike keeps the
+side it has turned to: following that keeper's sweeping heading would
+turn the face back across the ball.
 
 No input gives an arithmetic error: every division is by a constant or
 by a distance checked to be positive, and the speeds are scaled, never
@@ -319,13 +323,18 @@ avoid_obstacles(World, Name, X, Y, TX, TY, AX, AY) :-
 %   strike_reach_m/2 of the robot's centre and strike_face_m/1 of its
 %   axis (robot frame).
 ball_on_face(X, Y, Th, BX, BY) :-
-    Fwd is (BX - X)*cos(Th) + (BY - Y)*sin(Th),
-    Side is -(BX - X)*sin(Th) + (BY - Y)*cos(Th),
+    in_robot_frame(X, Y, Th, BX, BY, Fwd, Side),
     strike_reach_m(Reach),
     strike_face_m(Face),
     Fwd > 0.0,
     Fwd < Reach,
     abs(Side) < Face.
+
+%   in_robot_frame(+X, +Y, +Th, +PX, +PY, -Fwd, -Side): the point (PX,
+%   PY) ahead of and to the left of a robot at (X, Y) heading Th.
+in_robot_frame(X, Y, Th, PX, PY, Fwd, Side) :-
+    Fwd is (PX - X)*cos(Th) + (PY - Y)*sin(Th),
+    Side is -(PX - X)*sin(Th) + (PY - Y)*cos(Th).
 
 %!  approach_ball(+World, +Robot, +Target, +Options, -Wheels) is det.
 %
@@ -520,31 +529,86 @@ smallest_positive(T1, T2, T) :-
 %   points across the goal, the one farthest from every opponent's line
 %   of defence (its distance to the segment ball -> aim point), an
 %   opponent counted where it stands and where it gets first along its
-%   heading (reach_along_heading_m/1).
+%   heading (reach_along_heading_m/1). The own penalty kick, once
+%   begun against a goalkeeper that turns to slide along its line,
+%   keeps its side: a kicker with the ball just ahead (where its face,
+%   turning, meets it) and turned off the line to the goal's centre by
+%   more than strike_commit_rad/1 shoots at the aim point on the side it
+%   turned to, whatever the keeper does in the tenth of a second the
+%   strike takes.
 %
 %   @error type_error(dict, World).
+%   @error type_error(robot, Robot).
 
-shot_target(World, _Robot, point(GX, AY)) :-
+shot_target(World, Robot, point(GX, AY)) :-
     must_be(dict, World),
+    must_be(robot, Robot),
     centro_arco_contrario(_, point(GX, GY)),
     field_geometry(goal_width_m, GW),
+    aim_spread(Spread),
+    Off is GW*Spread,
     World.ball = ball(BX, BY, _, _),
-    Key = aim(GX, GY, GW, BX, BY, World.opps),
-    (   shot_aim(Key0, AY0),
-        Key0 == Key
-    ->  AY = AY0
-    ;   aim_spread(Spread),
-        Off is GW*Spread,
-        findall(Clear-Yi,
-                ( member(K, [0.0, 1.0, -1.0]),
-                  Yi is GY + K*Off,
-                  clearance(World, BX, BY, GX, Yi, Clear)
-                ),
-                Cands),
-        msort(Cands, Sorted),
-        last_pair(Sorted, _-AY),
-        retractall(shot_aim(_, _)),
-        assertz(shot_aim(Key, AY))
+    (   penalty_strike_side(World, Robot, point(GX, GY), Side)
+    ->  AY is GY + Side*Off
+    ;   Key = aim(GX, GY, GW, BX, BY, World.opps),
+        (   shot_aim(Key0, AY0),
+            Key0 == Key
+        ->  AY = AY0
+        ;   findall(Clear-Yi,
+                    ( member(K, [0.0, 1.0, -1.0]),
+                      Yi is GY + K*Off,
+                      clearance(World, BX, BY, GX, Yi, Clear)
+                    ),
+                    Cands),
+            msort(Cands, Sorted),
+            last_pair(Sorted, _-AY),
+            retractall(shot_aim(_, _)),
+            assertz(shot_aim(Key, AY))
+        )
+    ).
+
+%   penalty_strike_side(+World, +Robot, +GoalCentre, -Side): in the own
+%   penalty kick, Robot strikes turned to the left (Side 1.0) or the
+%   right (-1.0) of the line from the ball to the goal's centre.
+penalty_strike_side(World, Robot, point(GX, GY), Side) :-
+    World.mode == penalty_kick,
+    World.kickoff == own,
+    World.ball = ball(BX, BY, _, _),
+    robot_x(Robot, X),
+    robot_y(Robot, Y),
+    robot_theta(Robot, Th),
+    in_robot_frame(X, Y, Th, BX, BY, Fwd, Lat),
+    strike_reach_m(Reach),
+    field_geometry(robot_size_m, Size),
+    field_geometry(ball_radius_m, BR),
+    Fwd > 0.0,
+    Fwd < Reach,
+    abs(Lat) < Size/2 + BR,
+    normalize_angle(Th - atan2(GY - BY, GX - BX), Turned),
+    strike_commit_rad(Commit),
+    abs(Turned) > Commit,
+    Side is sign(Turned),
+    keeper_turning(World, point(GX, GY)).
+
+%   The opponent nearest the centre of its goal turns or has turned
+%   (keeper_turn/2).
+keeper_turning(World, point(GX, GY)) :-
+    findall(D-Opp,
+            ( member(Opp, World.opps),
+              robot_x(Opp, OX),
+              robot_y(Opp, OY),
+              D is (OX - GX)**2 + (OY - GY)**2
+            ),
+            Pairs),
+    keysort(Pairs, [_-Keeper|_]),
+    robot_omega(Keeper, Omega),
+    robot_theta(Keeper, Th),
+    normalize_angle(Th, A),
+    OffAxis is min(abs(A), pi - abs(A)),
+    keeper_turn(Rate, Turned),
+    (   abs(Omega) > Rate
+    ->  true
+    ;   OffAxis > Turned
     ).
 
 last_pair([P], P) :- !.
@@ -653,6 +717,21 @@ strike_face_m(0.03).
 strike_gain(30.0).
 strike_cone_rad(V) :-
     V is pi/4.
+%   A penalty strike turned more than 5 degrees off the goal's centre
+%   is committed to that side: the aim that flips as a goalkeeper turns
+%   on its line would swing the face back across the ball and send it
+%   off slowly, into the keeper.
+strike_commit_rad(V) :-
+    V is 5*pi/180.
+%   ... when the goalkeeper turns faster than 8 rad/s or has turned more
+%   than 0.15 rad (9 degrees) off the goal's axis, either face forward.
+%   A keeper that slides along its line turns to face along it as the
+%   kick begins (11-14 rad/s in the simulator), and as its heading
+%   sweeps round, the clearance of the two sides
+%   (reach_along_heading_m/1) swings from one to the other. A keeper
+%   that comes out at the ball does not turn (Rakiduam 2007's: 0.09 rad
+%   in one frame at 6 rad/s): its clearance is still followed.
+keeper_turn(8.0, 0.15).
 
 %   It aims 25 cm beyond the ball while pushing: far enough that the
 %   heading does not swing as the robot reaches the ball.

@@ -1,6 +1,7 @@
 :- encoding(utf8).
 :- use_module('../pl/actions').
 :- use_module('../pl/field_grid').
+:- use_module('../pl/perceptions', [team_robot/3]).
 
 :- begin_tests(actions, [setup(field_grid_configure(_{length_m:2.2, width_m:1.8}))]).
 
@@ -152,18 +153,22 @@ penalty(T, KeeperTurn, W) :-
 forget_aim :-
     retractall(actions:shot_aim(_, _)).
 
+kicker_target(W, Target) :-
+    once(team_robot(W, kula, Kicker)),
+    shot_target(W, Kicker, Target).
+
 %   The keeper turned clockwise drives off towards +y: the far corner
 %   is -y, 17 cm off the axis (aim spread 0.425 of the 0.4 m goal). Its
 %   forward point, 10 cm ahead, is 8.9 cm from the shot at +0.17 and
 %   10.7 cm from the one at -0.17.
 test(a_shot_aims_away_from_where_the_keeper_heads, [setup(forget_aim)]) :-
     penalty(0.0, -0.1, W1),
-    shot_target(W1, kula, point(X1, Y1)),
+    kicker_target(W1, point(X1, Y1)),
     assertion(X1 =:= 1.1),
     assertion(abs(Y1 + 0.17) < 1.0e-9),
     forget_aim,
     penalty(0.0, 0.1, W2),
-    shot_target(W2, kula, point(_, Y2)),
+    kicker_target(W2, point(_, Y2)),
     assertion(abs(Y2 - 0.17) < 1.0e-9).
 
 %   The strike: the heading error to the line ball -> (1.1, -0.17) is
@@ -183,5 +188,57 @@ test(no_strike_without_the_ball_at_the_face, [setup(forget_aim)]) :-
     W = W0.put(ball, ball(0.875, 0.0, 0.0, 0.0)),
     execute_action(kick(kula, cell(24, 12), goal), W, wheels(L, R)),
     assertion(abs(L - R) < 0.5).
+
+%   The own penalty kick before the ball moves: the kicker at its
+%   place turned by KickerTh, the keeper turned by KeeperTurn off
+%   facing the field and turning at KeeperOmega rad/s.
+own_penalty(KickerTh, KeeperTurn, KeeperOmega, W) :-
+    KTh is pi + KeeperTurn,
+    world(robot(kula, 4, 0.625, 0.0, KickerTh), ball(0.725, 0.0, 0.0, 0.0),
+          [robot(opp(0), 0, 1.0625, 0.0, KTh, 0.0, 0.0, KeeperOmega)], W0),
+    W = W0.put(_{mode:penalty_kick, kickoff:own}).
+
+%   The keeper turned counter-clockwise 0.3 rad (more than 0.15) on its
+%   line: the clearance would send the shot to +0.17 (as in
+%   a_shot_aims_away_from_where_the_keeper_heads), but the kicker has
+%   turned 10 degrees to the right already: it keeps that side.
+test(a_penalty_strike_keeps_its_side_against_a_keeper_that_turned,
+     [setup(forget_aim)]) :-
+    Right is -10*pi/180,
+    own_penalty(Right, 0.3, 0.0, W),
+    kicker_target(W, point(X, Y)),
+    assertion(X =:= 1.1),
+    assertion(abs(Y + 0.17) < 1.0e-9).
+
+%   The same keeper turned only 0.1 rad but turning at 12 rad/s.
+test(a_penalty_strike_keeps_its_side_against_a_keeper_turning,
+     [setup(forget_aim)]) :-
+    Right is -10*pi/180,
+    own_penalty(Right, 0.1, 12.0, W),
+    kicker_target(W, point(_, Y)),
+    assertion(abs(Y + 0.17) < 1.0e-9).
+
+%   A keeper turned 0.1 rad that does not turn (one that comes out at
+%   the ball): the aim follows the clearance, to +0.17.
+test(a_penalty_strike_follows_a_keeper_that_does_not_turn,
+     [setup(forget_aim)]) :-
+    Right is -10*pi/180,
+    own_penalty(Right, 0.1, 0.0, W),
+    kicker_target(W, point(_, Y)),
+    assertion(abs(Y - 0.17) < 1.0e-9).
+
+%   Turned 3 degrees only, the kicker has not begun its strike; and in
+%   open play the side is never kept.
+test(a_penalty_strike_not_begun_or_in_play_follows_the_clearance,
+     [setup(forget_aim)]) :-
+    Slight is -3*pi/180,
+    own_penalty(Slight, 0.3, 0.0, W1),
+    kicker_target(W1, point(_, Y1)),
+    assertion(abs(Y1 - 0.17) < 1.0e-9),
+    forget_aim,
+    Right is -10*pi/180,
+    own_penalty(Right, 0.3, 0.0, W2),
+    kicker_target(W2.put(mode, play), point(_, Y2)),
+    assertion(abs(Y2 - 0.17) < 1.0e-9).
 
 :- end_tests(actions).
