@@ -16,7 +16,7 @@
             op(1150, xfx, <<)
           ]).
 :- use_module(library(apply), [foldl/4, include/3, exclude/3, maplist/3]).
-:- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4,
+:- use_module(library(lists), [member/2, append/2, append/3, select/3, nth1/3, nth1/4,
                                reverse/2, last/2]).
 :- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, list_to_assoc/2,
                                 assoc_to_values/2]).
@@ -2547,16 +2547,21 @@ resolve_goal(Kind, Ctx, _DB, goal(C, _), Plan, Plan, nothing) :-
     ).
 
 next_index(As, K) :-
-    (   As == []
-    ->  K = 1
-    ;   maplist([act(I, _), I]>>true, As, Is),
-        max_list(Is, Max),
-        K is Max + 1
-    ).
+    foldl(larger_index, As, 0, Max),
+    K is Max + 1.
 
+larger_index(act(I, _), M0, M) :-
+    M is max(M0, I).
+
+%   Ps: the preconditions of A, each clause's in turn; an action with no
+%   clause is an error (checked when there is no answer: an action with
+%   answers has a clause).
 step_preconditions(Domain, A, Ps) :-
-    must_have_preconditions(Domain, A),
-    Domain:preconditions(A, Ps).
+    (   Domain:preconditions(A, Ps)
+    *-> true
+    ;   must_have_preconditions(Domain, A),
+        fail
+    ).
 
 must_have_preconditions(Domain, A) :-
     (   \+ \+ clause(Domain:preconditions(A, _), _)
