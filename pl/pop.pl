@@ -1846,14 +1846,16 @@ goal_cost(Ctx, W, goal(P, _), H0, H) :-
                  *           SEARCH             *
                  *******************************/
 
-%   node(Plan, Threats, Effects, Waiting): Threats the threat(Step,
-%   Link) pairs found so far and not yet known to be resolved, Effects
-%   Plan's steps indexed by their effects (plan_effects/3), Waiting the
-%   number of Plan's open conditions that are not fluents (static
-%   relations and tests waiting for bindings).  A condition's kind is
-%   its predicate's, fixed for the call, so a child's Waiting is its
-%   parent's, less the condition resolved or proved, plus the new
-%   step's: with none waiting, no open condition need be classified.
+%   node(Plan, Threats, Effects, Waiting, Key): Threats the
+%   threat(Step, Link) pairs found so far and not yet known to be
+%   resolved, Effects Plan's steps indexed by their effects
+%   (plan_effects/3), Waiting the number of Plan's open conditions that
+%   are not fluents (static relations and tests waiting for bindings),
+%   Key Plan's key in the set of plans seen (plan_key/3).  A
+%   condition's kind is its predicate's, fixed for the call, so a
+%   child's Waiting is its parent's, less the condition resolved or
+%   proved, plus the new step's: with none waiting, no open condition
+%   need be classified.
 
 root_node(Ctx, Plan0, DB, node(Plan, Threats, Effects, W, Key)) :-
     Plan0 = plan(As, Os, Ls, Agenda0, DC0),
@@ -2047,28 +2049,37 @@ index_bits(20).
 number_bits(28).
 
 plan_digit(Ctx, step, act(K, A), D) :-
-    index_field(K, KD),
+    index_field(step, K, KD),
     number_field(Ctx, A, N),
     index_bits(IB),
     D is (N << IB) \/ KD.
 plan_digit(Ctx, link, cl(From, P, To), D) :-
-    index_field(From, FD),
-    index_field(To, TD),
+    index_field(step, From, FD),
+    index_field(finish, To, TD),
     number_field(Ctx, P, N),
     index_bits(IB),
     D is (((N << IB) \/ FD) << IB) \/ TD.
 plan_digit(Ctx, goal, goal(C, M), D) :-
-    index_field(M, MD),
+    index_field(finish, M, MD),
     number_field(Ctx, C, N),
     index_bits(IB),
     D is (N << IB) \/ MD.
 
-index_field(start, 0).
-index_field(finish, 0).
-index_field(K, K) :-
-    integer(K),
-    index_bits(IB),
-    K < (1 << IB).
+%   KD: the field of step K where Pseudo, `step` for a producer
+%   (`start` or a step) or `finish` for a consumer (a step or `finish`),
+%   is the pseudo-step that field may hold as 0.
+index_field(Pseudo, K, KD) :-
+    (   integer(K)
+    ->  index_bits(IB),
+        K > 0,
+        K < (1 << IB),
+        KD = K
+    ;   Pseudo == step
+    ->  K == start,
+        KD = 0
+    ;   K == finish,
+        KD = 0
+    ).
 
 number_field(Ctx, T, N) :-
     term_number(Ctx, T, N),

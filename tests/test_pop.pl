@@ -982,7 +982,11 @@ test(digit_key_by_hand) :-
     assertion(HAs =:= ((2 << 20) \/ 2) \/ (((1 << 20) \/ 1) << 48)),
     assertion(HLs =:= ((4 << 40) \/ 1) \/ (((3 << 40) \/ (1 << 20)) << 68)),
     assertion(HAg =:= (5 << 20) \/ 1),
-    assertion(Succ == s(0, 0)).
+    assertion(Succ == s(0, 0)),
+    % 0 stands for start as a producer, finish as a consumer, nothing
+    % else: a link into start gets the SHA1 key
+    pop:plan_key(Ctx, plan(Steps, Ord, [cl(1, g, start)], [], []), Other),
+    assertion(atom(Other)).
 
 test(keys_tell_plans_apart_up_to_renaming) :-
     % ground plans: digit keys, equal for an equal plan, different when a
