@@ -1672,7 +1672,7 @@ reusable(Ctx, W, Adders, goal(P, N)) :-
 %   A search node carries effects(Adds, Dels), each eff(Map, Lifted),
 %   the index without the orderings: the search adds a step, never
 %   removes one, so a child's effects are its parent's with the new
-%   step's merged in (plan_step_effects/4), not rebuilt from the plan.
+%   step's merged in (plan_step_effects/5), not rebuilt from the plan.
 effects_index(achieves, effects(eff(Map, Lifted), _), plan(_, Os, _, _, _),
               index(achieves, Map, Lifted, Os)).
 effects_index(deletes, effects(_, eff(Map, Lifted)), plan(_, Os, _, _, _),
@@ -2176,7 +2176,7 @@ refine(Ctx, DB, Cfg, Node, Child) :-
 %   ground parent shares most of it (the steps, links, agenda and threats
 %   before the refinement's: resolve_goal/7 and resolve_threat/5 put
 %   what they add in front, and nothing of a ground plan is bound), so
-%   of such a child only what is new is copied (child_delta/4) and put
+%   of such a child only what is new is copied (child_delta/5) and put
 %   in front of the parent's parts again (delta_child/5).  A plan with a
 %   digit key is ground (plan_key/3), and a ground plan has no open
 %   condition waiting to be proved (a ground static relation or test is
@@ -2733,12 +2733,12 @@ constrains(Vs, C) :-
 %   of Succ (of Pred) is the set of steps after (before) step I, an
 %   integer with bit J set for step J, so a precedence test is one
 %   arg/3 and one bit test, and adding an ordering with its transitive
-%   closure one pass over the steps.  Both terms have one argument per
-%   step index up to the largest, so the representation is a function
-%   of the ordered set Os: plans whose Os are equal have equal
-%   orderings, and variant_sha1/2 of a plan tells the same plans apart
-%   as it would with Os.  pop_search/5 converts at its ends
-%   (orderings_in/3, orderings_out/2).
+%   closure a step per step whose set changes (add_order/4).  Both terms
+%   have one argument per step index up to the largest, so the
+%   representation is a function of the ordered set Os: plans whose Os
+%   are equal have equal orderings, and a plan's key (plan_key/3) tells
+%   the same plans apart as it would with Os.  pop_search/5 converts at
+%   its ends (orderings_in/3, orderings_out/2).
 
 %!  orderings_in(+As, +Os, -Ord) is det.
 %
