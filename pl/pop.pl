@@ -1555,6 +1555,21 @@ fluent_cost(Ctx, P, Cost) :-
 %   the number of its open conditions that are not fluents).
 
 plan_h(Ctx, Heur, node(Plan, _, Effects, W, _), H) :-
+    Plan = plan(As, Ord, _, Agenda0, _),
+    (   Heur == addr,
+        W == 0,
+        nonvar(Ord),
+        Ord = ord(Succ, _),
+        nonvar(Effects),
+        Effects = effects(eff(Map, Lifted), _),
+        Lifted == [],
+        ground(As)
+    ->  ctx_relaxed(Ctx, h(Costs, _, _, _)),
+        ground_addr_h(Agenda0, Ctx, Costs, Map, Succ, 0, H)
+    ;   any_plan_h(Ctx, Heur, Plan, Effects, W, H)
+    ).
+
+any_plan_h(Ctx, Heur, Plan, Effects, W, H) :-
     Plan = plan(As, _, _, Agenda0, _),
     (   Heur == add
     ->  Agenda = Agenda0
@@ -1572,6 +1587,33 @@ plan_h(Ctx, Heur, node(Plan, _, Effects, W, _), H) :-
     ;   goals_cost(Ctx, W, Direct, H2)
     ),
     H is H1 + H2.
+
+%   ADDR of a plan of ground steps, every open condition a fluent
+%   (W = 0), Map the ground adds index of its steps (plan_effects/3)
+%   with no lifted step, Succ the successor sets: the sum, in agenda
+%   order, of the h_add costs (fluent_cost/3, from the trie Costs) of
+%   the conditions no step supplies (reusable/4), in one pass; a
+%   condition with variables is costed as plan_h/4's general case does.
+ground_addr_h([], _, _, _, _, H, H).
+ground_addr_h([goal(P, N)|Gs], Ctx, Costs, Map, Succ, H0, H) :-
+    (   ground(P)
+    ->  (   memberchk(P-Bits, Map),
+            (   integer(N)
+            ->  arg(N, Succ, S),
+                Bits /\ \ (S \/ (1 << N)) =\= 0
+            ;   true
+            )
+        ->  H1 = H0
+        ;   trie_lookup(Costs, P, C),
+            H1 is H0 + C
+        )
+    ;   Index = index(achieves, Map, [], ord(Succ, _)),
+        (   reusable(Ctx, 0, Index, goal(P, N))
+        ->  H1 = H0
+        ;   goal_cost(Ctx, 0, goal(P, N), H0, H1)
+        )
+    ),
+    ground_addr_h(Gs, Ctx, Costs, Map, Succ, H1, H).
 
 %   hFF (Hoffmann & Nebel's FF heuristic, over a partial plan's open
 %   conditions as in RePOP): the cost of a relaxed plan that achieves
@@ -2379,10 +2421,15 @@ newest_step_goals(Agenda, Positions) :-
             Positions).
 
 select_flaw(Flaw, Ctx, W, Adders, Agenda0, I, Goal, Kind, Agenda) :-
-    findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
-                      flaw_cost(Ctx, W, Adders, C, N, Cost)
-                    ),
-            Costs),
+    (   W == 0,
+        Adders = index(_, _, Lifted, _),
+        Lifted == []
+    ->  fluent_flaw_costs(Agenda0, 1, Ctx, Adders, Costs)
+    ;   findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
+                          flaw_cost(Ctx, W, Adders, C, N, Cost)
+                        ),
+                Costs)
+    ),
     flaw_index(Flaw, Costs, Agenda0, I),
     nth1(I, Agenda0, Goal, Agenda),
     Goal = goal(C, _),
@@ -2423,12 +2470,29 @@ cost_less(A, B) :-
 flaw_cost(Ctx, W, Adders, C, N, Cost) :-
     agenda_kind(Ctx, W, C, Kind),
     (   Kind == fluent
-    ->  start_achievers(Ctx, C, FromStart),
+    ->  other_achievers(Ctx, C, Others),
         steps_having(Ctx, Adders, N, C, FromSteps),
-        new_step_count(Ctx, C, Steps),
-        Cost is FromStart + FromSteps + Steps
+        Cost is Others + FromSteps
     ;   condition_solutions(Ctx, Kind, C, Cost, _)
     ).
+
+%   Costs: Cost-I for the I-th goal of an agenda of fluents, from I0 on,
+%   its flaw_cost/6 with Adders, an index with no lifted step; a ground
+%   condition's steps are one look-up in the index's map.
+fluent_flaw_costs([], _, _, _, []).
+fluent_flaw_costs([goal(C, N)|Gs], I, Ctx, Adders, [Cost-I|Costs]) :-
+    (   ground(C)
+    ->  other_achievers(Ctx, C, Others),
+        Adders = index(_, Map, _, Ord),
+        (   memberchk(C-Bits, Map)
+        ->  before_mask(N, Ord, Mask),
+            Cost is Others + popcount(Bits /\ Mask)
+        ;   Cost = Others
+        )
+    ;   flaw_cost(Ctx, 0, Adders, C, N, Cost)
+    ),
+    I1 is I + 1,
+    fluent_flaw_costs(Gs, I1, Ctx, Adders, Costs).
 
 new_step_count(Ctx, P, Count) :-
     ctx_relaxed(Ctx, h(_, ByPI, _, Achievers)),
@@ -2447,20 +2511,27 @@ new_step_count(Ctx, P, Count) :-
     ;   Count = 0
     ).
 
-%   Count: the atoms of Start that could support open condition P,
-%   memoised for a ground P (in the context's trie, under a key no
-%   domain goal has): LCFR asks for every open condition of every plan.
-start_achievers(Ctx, P, Count) :-
+%   Count: the ways to support open condition P that do not depend on
+%   the plan, the atoms of Start that could and the reachable ground
+%   instances adding it (new_step_count/3); memoised for a ground P (in
+%   the context's trie, under a key no domain goal has): LCFR asks for
+%   every open condition of every plan.
+other_achievers(Ctx, P, Count) :-
     (   ground(P)
     ->  ctx_memo(Ctx, Memo),
-        Key = '$pop_start_achievers'(P),
+        Key = '$pop_other_achievers'(P),
         (   trie_lookup(Memo, Key, Count0)
         ->  Count = Count0
-        ;   aggregate_all(count, start_achiever(Ctx, P), Count),
+        ;   other_achievers_(Ctx, P, Count),
             trie_insert(Memo, Key, Count)
         )
-    ;   aggregate_all(count, start_achiever(Ctx, P), Count)
+    ;   other_achievers_(Ctx, P, Count)
     ).
+
+other_achievers_(Ctx, P, Count) :-
+    aggregate_all(count, start_achiever(Ctx, P), FromStart),
+    new_step_count(Ctx, P, Steps),
+    Count is FromStart + Steps.
 
 %   An atom of Start that could support open condition P, without
 %   binding P (steps_having/5 counts the steps that could).

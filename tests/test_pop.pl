@@ -881,6 +881,76 @@ test(effects_of_steps_by_hand,
     node_context(P, Ctx),
     pop:plan_effects(Ctx, P, effects(eff(Adds, []), eff(Dels, []))).
 
+%   Step 1 moves c from a to the table; on(c, table) is open for finish
+%   and for step 1 itself, on(a, b) for finish.
+ground_fluents_plan(Ctx, Plan, Effects) :-
+    As = [act(1, move(c, a, table))],
+    Agenda = [goal(on(c, table), finish), goal(on(a, b), finish), goal(on(c, table), 1)],
+    node_context(plan(As, [], [], Agenda, []), Ctx),
+    pop:orderings_in(As, [], Ord),
+    Plan = plan(As, Ord, [], Agenda, []),
+    pop:plan_effects(Ctx, Plan, Effects).
+
+test(addr_of_ground_steps_in_one_pass, Hs == [3, 3, 4]) :-
+    % on(c, table) for finish: step 1 supplies it, 0; for step 1: no
+    % other step, its h_add 1 (move(c, a, table)); on(a, b): 2 (clear(a)
+    % 1, then the move); add counts the first on(c, table) too
+    ground_fluents_plan(Ctx, Plan, Effects),
+    Plan = plan(_, ord(Succ, _), _, Agenda, _),
+    Effects = effects(eff(Map, []), _),
+    pop:ctx_relaxed(Ctx, h(Costs, _, _, _)),
+    pop:ground_addr_h(Agenda, Ctx, Costs, Map, Succ, 0, H1),
+    pop:any_plan_h(Ctx, addr, Plan, Effects, 0, H2),
+    pop:plan_h(Ctx, add, node(Plan, [], Effects, 0, _), H3),
+    Hs = [H1, H2, H3].
+
+test(lcfr_costs_of_fluents_by_hand, Costs == [3-1, 2-2, 2-3]) :-
+    % on(c, table): the moves of c from a and from b, and for finish
+    % step 1; on(a, b): the moves of a from the table and from c
+    ground_fluents_plan(Ctx, Plan, Effects),
+    Plan = plan(_, _, _, Agenda, _),
+    pop:effects_index(achieves, Effects, Plan, Adders),
+    pop:fluent_flaw_costs(Agenda, 1, Ctx, Adders, Costs),
+    findall(C-I, ( nth1(I, Agenda, goal(P, N)),
+                   pop:flaw_cost(Ctx, 0, Adders, P, N, C)
+                 ),
+            General),
+    assertion(Costs == General).
+
+test(one_pass_costs_agree_with_the_general_ones) :-
+    % the Sussman anomaly, three levels: at every node of ground steps
+    % and fluents, ADDR and the LCFR costs in one pass are those of the
+    % general case
+    node_state(S),
+    initial_plan([on(a, b), on(b, c)], P0),
+    pop:make_context(blocks, S, P0, Ctx),
+    pop:search_config([heuristic(addr), flaw_order(lcfr)], Cfg),
+    once(pop:root_node(Ctx, P0, 10, Root)),
+    foldl(expanded_level(Ctx, Cfg), [1, 2, 3], [Root], Last),
+    assertion(Last \== []),
+    findall(Node, ( member(Node, [Root|Last]),
+                    Node = node(plan(As, _, _, _, _), _, effects(eff(_, []), _), 0, _),
+                    ground(As)
+                  ),
+            Nodes),
+    assertion(Nodes \== []),
+    forall(member(node(Plan, _, Effects, 0, _), Nodes),
+           (   Plan = plan(_, ord(Succ, _), _, Agenda, _),
+               Effects = effects(eff(Map, []), _),
+               pop:ctx_relaxed(Ctx, h(Costs, _, _, _)),
+               (   pop:ground_addr_h(Agenda, Ctx, Costs, Map, Succ, 0, H)
+               ->  assertion(pop:any_plan_h(Ctx, addr, Plan, Effects, 0, H))
+               ;   assertion(\+ pop:any_plan_h(Ctx, addr, Plan, Effects, 0, _))
+               ),
+               pop:effects_index(achieves, Effects, Plan, Adders),
+               pop:fluent_flaw_costs(Agenda, 1, Ctx, Adders, LCosts),
+               findall(C-I, ( nth1(I, Agenda, goal(P, N)),
+                              pop:flaw_cost(Ctx, 0, Adders, P, N, C)
+                            ),
+                       General),
+               assertion(LCosts == General)
+           )).
+
 test(effects_of_a_new_step_merged_into_the_parents) :-
     % the index of a child, its parent's with the new step merged in,
     % is the index built from the child's plan; a lifted step is kept
