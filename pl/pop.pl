@@ -1556,7 +1556,7 @@ fluent_cost(Ctx, P, Cost) :-
 
 plan_h(Ctx, Heur, node(Plan, _, Effects, W, _), H) :-
     Plan = plan(As, Ord, _, Agenda0, _),
-    (   Heur == addr,
+    (   ( Heur == addr ; Heur == add ),
         W == 0,
         nonvar(Ord),
         Ord = ord(Succ, _),
@@ -1565,7 +1565,7 @@ plan_h(Ctx, Heur, node(Plan, _, Effects, W, _), H) :-
         Lifted == [],
         ground(As)
     ->  ctx_relaxed(Ctx, h(Costs, _, _, _)),
-        ground_addr_h(Agenda0, Ctx, Costs, Map, Succ, 0, H)
+        ground_fluents_h(Agenda0, Heur, Ctx, Costs, Map, Succ, 0, H)
     ;   any_plan_h(Ctx, Heur, Plan, Effects, W, H)
     ).
 
@@ -1588,16 +1588,18 @@ any_plan_h(Ctx, Heur, Plan, Effects, W, H) :-
     ),
     H is H1 + H2.
 
-%   ADDR of a plan of ground steps, every open condition a fluent
-%   (W = 0), Map the ground adds index of its steps (plan_effects/3)
-%   with no lifted step, Succ the successor sets: the sum, in agenda
-%   order, of the h_add costs (fluent_cost/3, from the trie Costs) of
-%   the conditions no step supplies (reusable/4), in one pass; a
-%   condition with variables is costed as plan_h/4's general case does.
-ground_addr_h([], _, _, _, _, H, H).
-ground_addr_h([goal(P, N)|Gs], Ctx, Costs, Map, Succ, H0, H) :-
+%   h_add (Heur `add`) or ADDR (`addr`) of a plan of ground steps,
+%   every open condition a fluent (W = 0), Map the ground adds index of
+%   its steps (plan_effects/3) with no lifted step, Succ the successor
+%   sets: the sum, in agenda order, of the h_add costs (fluent_cost/3,
+%   from the trie Costs) of the conditions, with ADDR only those no
+%   step supplies (reusable/4), in one pass; a condition with variables
+%   is costed as plan_h/4's general case does.
+ground_fluents_h([], _, _, _, _, _, H, H).
+ground_fluents_h([goal(P, N)|Gs], Heur, Ctx, Costs, Map, Succ, H0, H) :-
     (   ground(P)
-    ->  (   memberchk(P-Bits, Map),
+    ->  (   Heur == addr,
+            memberchk(P-Bits, Map),
             (   integer(N)
             ->  arg(N, Succ, S),
                 Bits /\ \ (S \/ (1 << N)) =\= 0
@@ -1608,12 +1610,13 @@ ground_addr_h([goal(P, N)|Gs], Ctx, Costs, Map, Succ, H0, H) :-
             H1 is H0 + C
         )
     ;   Index = index(achieves, Map, [], ord(Succ, _)),
-        (   reusable(Ctx, 0, Index, goal(P, N))
+        (   Heur == addr,
+            reusable(Ctx, 0, Index, goal(P, N))
         ->  H1 = H0
         ;   goal_cost(Ctx, 0, goal(P, N), H0, H1)
         )
     ),
-    ground_addr_h(Gs, Ctx, Costs, Map, Succ, H1, H).
+    ground_fluents_h(Gs, Heur, Ctx, Costs, Map, Succ, H1, H).
 
 %   hFF (Hoffmann & Nebel's FF heuristic, over a partial plan's open
 %   conditions as in RePOP): the cost of a relaxed plan that achieves
@@ -2449,11 +2452,14 @@ flaw_index(zlifo, Costs, _, I) :-
     ;   I = I0
     ).
 min_cost_index([C0-I0|Cs], I) :-
-    foldl([C-J, B0-K0, B-K]>>( cost_less(C, B0)
-                              -> B = C, K = J
-                              ;  B = B0, K = K0
-                              ),
-          Cs, C0-I0, _-I).
+    min_cost_index(Cs, C0, I0, I).
+
+min_cost_index([], _, I, I).
+min_cost_index([C-J|Cs], B0, K0, I) :-
+    (   cost_less(C, B0)
+    ->  min_cost_index(Cs, C, J, I)
+    ;   min_cost_index(Cs, B0, K0, I)
+    ).
 
 cost_less(A, B) :-
     B == inf,

@@ -891,7 +891,7 @@ ground_fluents_plan(Ctx, Plan, Effects) :-
     Plan = plan(As, Ord, [], Agenda, []),
     pop:plan_effects(Ctx, Plan, Effects).
 
-test(addr_of_ground_steps_in_one_pass, Hs == [3, 3, 4]) :-
+test(h_of_ground_steps_in_one_pass, Hs == [3, 3, 4]) :-
     % on(c, table) for finish: step 1 supplies it, 0; for step 1: no
     % other step, its h_add 1 (move(c, a, table)); on(a, b): 2 (clear(a)
     % 1, then the move); add counts the first on(c, table) too
@@ -899,7 +899,7 @@ test(addr_of_ground_steps_in_one_pass, Hs == [3, 3, 4]) :-
     Plan = plan(_, ord(Succ, _), _, Agenda, _),
     Effects = effects(eff(Map, []), _),
     pop:ctx_relaxed(Ctx, h(Costs, _, _, _)),
-    pop:ground_addr_h(Agenda, Ctx, Costs, Map, Succ, 0, H1),
+    pop:ground_fluents_h(Agenda, addr, Ctx, Costs, Map, Succ, 0, H1),
     pop:any_plan_h(Ctx, addr, Plan, Effects, 0, H2),
     pop:plan_h(Ctx, add, node(Plan, [], Effects, 0, _), H3),
     Hs = [H1, H2, H3].
@@ -919,8 +919,8 @@ test(lcfr_costs_of_fluents_by_hand, Costs == [3-1, 2-2, 2-3]) :-
 
 test(one_pass_costs_agree_with_the_general_ones) :-
     % the Sussman anomaly, three levels: at every node of ground steps
-    % and fluents, ADDR and the LCFR costs in one pass are those of the
-    % general case
+    % and fluents, h_add, ADDR and the LCFR costs in one pass are those
+    % of the general case
     node_state(S),
     initial_plan([on(a, b), on(b, c)], P0),
     pop:make_context(blocks, S, P0, Ctx),
@@ -938,10 +938,11 @@ test(one_pass_costs_agree_with_the_general_ones) :-
            (   Plan = plan(_, ord(Succ, _), _, Agenda, _),
                Effects = effects(eff(Map, []), _),
                pop:ctx_relaxed(Ctx, h(Costs, _, _, _)),
-               (   pop:ground_addr_h(Agenda, Ctx, Costs, Map, Succ, 0, H)
-               ->  assertion(pop:any_plan_h(Ctx, addr, Plan, Effects, 0, H))
-               ;   assertion(\+ pop:any_plan_h(Ctx, addr, Plan, Effects, 0, _))
-               ),
+               forall(member(Heur, [add, addr]),
+                      (   pop:ground_fluents_h(Agenda, Heur, Ctx, Costs, Map, Succ, 0, H)
+                      ->  assertion(pop:any_plan_h(Ctx, Heur, Plan, Effects, 0, H))
+                      ;   assertion(\+ pop:any_plan_h(Ctx, Heur, Plan, Effects, 0, _))
+                      )),
                pop:effects_index(achieves, Effects, Plan, Adders),
                pop:fluent_flaw_costs(Agenda, 1, Ctx, Adders, LCosts),
                findall(C-I, ( nth1(I, Agenda, goal(P, N)),
