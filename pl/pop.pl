@@ -1551,10 +1551,11 @@ fluent_cost(Ctx, P, Cost) :-
 %   would cost as little as its cheapest instance anywhere, and a plan
 %   of lifted steps would look almost done.  A lifted step with no
 %   reachable instance fails the plan.  Node is node(Plan, _, Effects,
-%   Waiting, _), as a search node holds it (the plan's effect index and
-%   the number of its open conditions that are not fluents).
+%   Waiting, Key), as a search node holds it (the plan's effect index,
+%   the number of its open conditions that are not fluents and its key,
+%   which may be unbound).
 
-plan_h(Ctx, Heur, node(Plan, _, Effects, W, _), H) :-
+plan_h(Ctx, Heur, node(Plan, _, Effects, W, Key), H) :-
     Plan = plan(As, Ord, _, Agenda0, _),
     (   ( Heur == addr ; Heur == add ),
         W == 0,
@@ -1563,7 +1564,11 @@ plan_h(Ctx, Heur, node(Plan, _, Effects, W, _), H) :-
         nonvar(Effects),
         Effects = effects(eff(Map, Lifted), _),
         Lifted == [],
-        ground(As)
+        (   nonvar(Key),
+            Key = keys(_, _, _, _)
+        ->  true                    % a plan with a digit key is ground
+        ;   ground(As)
+        )
     ->  ctx_relaxed(Ctx, h(Costs, _, _, _)),
         ground_fluents_h(Agenda0, Heur, Ctx, Costs, Map, Succ, 0, H)
     ;   any_plan_h(Ctx, Heur, Plan, Effects, W, H)
@@ -1934,7 +1939,7 @@ agenda_kind(Ctx, W, C, Kind) :-
 %   and inequalities move to the constraints.
 normalise_agenda(_, [], DC, [], DC).
 normalise_agenda(Ctx, [goal(C, N)|Gs], DC0, Agenda, DC) :-
-    add_conditions(Ctx, [C], N, Agenda1, DC0, DC1),
+    add_conditions(Ctx, [C], N, Agenda1, _, DC0, DC1),
     normalise_agenda(Ctx, Gs, DC1, Agenda2, DC),
     append(Agenda1, Agenda2, Agenda).
 
@@ -2604,8 +2609,7 @@ resolve_goal(fluent, Ctx, DB, goal(P, N), Plan0, Plan, New) :-
         step_preconditions(Domain, A, Ps),
         add_order(K, N, Os1, Os),
         Link = cl(K, P, N),
-        add_conditions(Ctx, Ps, K, Agenda1, DC0, DC),
-        waiting_count(Ctx, Agenda1, NewWaiting),
+        add_conditions(Ctx, Ps, K, Agenda1, NewWaiting, DC0, DC),
         append(Agenda1, Agenda0, Agenda),
         Plan = plan([act(K, A)|As0], Os, [Link|Ls0], Agenda, DC),
         New = step(K, Link, NewWaiting)
@@ -2635,11 +2639,13 @@ resolve_goal(Kind, Ctx, _DB, goal(C, _), Plan, Plan, nothing) :-
     ).
 
 next_index(As, K) :-
-    foldl(larger_index, As, 0, Max),
+    largest_index(As, 0, Max),
     K is Max + 1.
 
-larger_index(act(I, _), M0, M) :-
-    M is max(M0, I).
+largest_index([], M, M).
+largest_index([act(I, _)|As], M0, M) :-
+    M1 is max(M0, I),
+    largest_index(As, M1, M).
 
 %   Ps: the preconditions of A, each clause's in turn; an action with no
 %   clause is an error (checked when there is no answer: an action with
@@ -2657,26 +2663,33 @@ must_have_preconditions(Domain, A) :-
     ;   existence_error(preconditions, Domain:A)
     ).
 
-%!  add_conditions(+Ctx, +Conditions, +N, -Agenda, +DC0, -DC) is nondet.
+%!  add_conditions(+Ctx, +Conditions, +N, -Agenda, -Waiting, +DC0, -DC) is nondet.
 %
-%   Agenda holds the goals of step N for Conditions; derived relations
-%   are expanded (one clause per solution), inequalities join the
-%   constraints.
+%   Agenda holds the goals of step N for Conditions, Waiting of them
+%   not fluents; derived relations are expanded (one clause per
+%   solution), inequalities join the constraints.
 
-add_conditions(_, [], _, [], DC, DC).
-add_conditions(Ctx, [C|Cs], N, Agenda, DC0, DC) :-
+add_conditions(Ctx, Cs, N, Agenda, W, DC0, DC) :-
+    add_conditions(Cs, Ctx, N, Agenda, 0, W, DC0, DC).
+
+add_conditions([], _, _, [], W, W, DC, DC).
+add_conditions([C|Cs], Ctx, N, Agenda, W0, W, DC0, DC) :-
     classify(Ctx, C, Kind),
     (   Kind == inequality
     ->  add_constraint(C, DC0, DC1),
-        add_conditions(Ctx, Cs, N, Agenda, DC1, DC)
+        add_conditions(Cs, Ctx, N, Agenda, W0, W, DC1, DC)
     ;   Kind == derived
     ->  ctx_domain(Ctx, Domain),
         Domain:(C <- Body),
         body_conditions(Body, Bs),
         append(Bs, Cs, Cs1),
-        add_conditions(Ctx, Cs1, N, Agenda, DC0, DC)
+        add_conditions(Cs1, Ctx, N, Agenda, W0, W, DC0, DC)
     ;   Agenda = [goal(C, N)|Agenda1],
-        add_conditions(Ctx, Cs, N, Agenda1, DC0, DC)
+        (   Kind == fluent
+        ->  W1 = W0
+        ;   W1 is W0 + 1
+        ),
+        add_conditions(Cs, Ctx, N, Agenda1, W1, W, DC0, DC)
     ).
 
 add_constraint(X \= Y, DC0, DC) :-
@@ -3052,10 +3065,7 @@ steps_in_set(As, Set, L, Threats) :-
 step_threats([], _, _, _, []).
 step_threats([L|Ls], Dels, K, Os, Threats) :-
     L = cl(A, P, B),
-    (   Dels \== [],
-        \+ \+ ( member(E, Dels),
-                 E = P
-               ),
+    (   \+ \+ memberchk(P, Dels),
         possibly_between(K, A, B, Os)
     ->  Threats = [threat(K, L)|Threats1]
     ;   Threats = Threats1
