@@ -562,7 +562,7 @@ start_run(Ctx, Roots, Options, Strategy, Runs0, Runs) :-
         )
     ;   empty_heap(Heap0),
         trie_new(Seen),
-        foldl(push_node(Ctx, Cfg, Seen), Roots, Heap0-0, Heap-Seq),
+        foldl(push_node(Ctx, Cfg, Seen, none), Roots, Heap0-0, Heap-Seq),
         length(Roots, NRoots),
         Runs0 = [run(Cfg, Heap, Seq, Seen, counts(0, NRoots))|Runs]
     ).
@@ -1943,15 +1943,17 @@ normalise_agenda(Ctx, [goal(C, N)|Gs], DC0, Agenda, DC) :-
     normalise_agenda(Ctx, Gs, DC1, Agenda2, DC),
     append(Agenda1, Agenda2, Agenda).
 
-%   A new plan joins the open list under p(F, T, Seq): F = g + W*h
+%   A new plan joins the open list under p(F, T, Seq, H): F = g + W*h
 %   (A*) or h (greedy), g the plan's cost (plan_cost/3), T the
 %   tie-break (h, or the work: the open conditions and threats still to
-%   resolve), and among equals the newest first.
-push_node(Ctx, Cfg, Seen, Node, Heap0-Seq0, Heap-Seq) :-
+%   resolve), and among equals the newest first (Seq is unique, so H,
+%   the plan's h, never decides: it is kept for its children).  Parent
+%   is parent(Plan, Waiting, H) of the node expanded, or `none`.
+push_node(Ctx, Cfg, Seen, Parent, Node, Heap0-Seq0, Heap-Seq) :-
     Node = node(Plan, Threats, _, _, Key),
     cfg_heuristic(Cfg, Heur),
     (   trie_insert(Seen, Key),
-        plan_h(Ctx, Heur, Node, H)
+        child_h(Ctx, Heur, Parent, Node, H)
     ->  plan_cost(Ctx, Plan, G),
         cfg_search(Cfg, Search),
         (   Search == astar
@@ -1969,9 +1971,27 @@ push_node(Ctx, Cfg, Seen, Node, Heap0-Seq0, Heap-Seq) :-
         ),
         Seq is Seq0 + 1,
         Tie is -Seq,
-        add_to_heap(Heap0, p(F, T, Tie), Node, Heap)
+        add_to_heap(Heap0, p(F, T, Tie, H), Node, Heap)
     ;   Heap = Heap0,
         Seq = Seq0
+    ).
+
+%   H: the estimate of Heur for the plan of Node, a child of Parent.
+%   h_add depends only on a plan's steps, its open conditions and how
+%   many of them wait: a child that shares the very terms of its
+%   parent's steps and agenda (a threat resolved in a ground plan, which
+%   adds orderings only, expand/5) and has as many waiting has its
+%   parent's h_add.  ADDR and hFF leave out what a step may supply,
+%   which depends on the orderings too.
+child_h(Ctx, Heur, Parent, Node, H) :-
+    (   Heur == add,
+        Parent = parent(plan(As0, _, _, Agenda0, _), W0, H0),
+        Node = node(plan(As, _, _, Agenda, _), _, _, W, _),
+        same_term(As, As0),
+        same_term(Agenda, Agenda0),
+        W == W0
+    ->  H = H0
+    ;   plan_h(Ctx, Heur, Node, H)
     ).
 
 %   g: the number of steps, or the sum of their action costs when the
@@ -2164,7 +2184,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     ),
     (   search_stops(Empty, Heap0, Seq0, Limits, Counts0, Outcome0)
     ->  Outcome = Outcome0
-    ;   get_from_heap(Heap0, _, Node, Heap1),
+    ;   get_from_heap(Heap0, p(_, _, _, H), Node, Heap1),
         Node = node(Plan, Threats0, Effects, W, Key),
         live_threats(Plan, Ctx, Threats0, Threats),
         Expanded is Expanded0 + 1,
@@ -2178,7 +2198,8 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
             Generated is Generated0 + NC,
             debug(cpop(search), 'expanded ~d: ~p, ~d children',
                   [Expanded, Plan, NC]),
-            foldl(push_node(Ctx, Cfg, Seen), Children, Heap1-Seq0, Heap2-Seq),
+            foldl(push_node(Ctx, Cfg, Seen, parent(Plan, W, H)), Children,
+                  Heap1-Seq0, Heap2-Seq),
             search(Heap2, Seq, Ctx, Cfg, Limits, Seen,
                    counts(Expanded, Generated), Outcome)
         )
@@ -2562,9 +2583,7 @@ start_achiever(Ctx, P) :-
 has_effect(Ctx, Relation, A, P) :-
     (   ground(A)
     ->  action_effects(Ctx, Relation, A, Es),
-        \+ \+ ( member(E, Es),
-                 E = P
-               )
+        \+ \+ memberchk(P, Es)
     ;   ctx_domain(Ctx, Domain),
         Goal =.. [Relation, A, E],
         \+ \+ ( Domain:Goal,

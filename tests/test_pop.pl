@@ -904,6 +904,24 @@ test(h_of_ground_steps_in_one_pass, Hs == [3, 3, 4]) :-
     pop:plan_h(Ctx, add, node(Plan, [], Effects, 0, _), H3),
     Hs = [H1, H2, H3].
 
+test(h_add_of_a_child_with_its_parents_steps_and_agenda, Hs == [99, 3, 3, 4, 4]) :-
+    % a parent of h 99 (not its true h, to tell it): a child sharing its
+    % steps and agenda has it with h_add, not with ADDR (3); one with
+    % another agenda (without on(c, table) for finish, 3), with a copy
+    % of the steps or of the whole plan (4), is costed
+    ground_fluents_plan(Ctx, Plan, Effects),
+    Plan = plan(As, Ord, Ls, Agenda, DC),
+    Parent = parent(Plan, 0, 99),
+    Agenda = [_|Fewer],
+    duplicate_term(As, AsCopy),
+    duplicate_term(Plan, Copy),
+    findall(H, ( member(Heur-Child, [add-Plan, addr-Plan,
+                                     add-plan(As, Ord, Ls, Fewer, DC),
+                                     add-plan(AsCopy, Ord, Ls, Agenda, DC), add-Copy]),
+                 pop:child_h(Ctx, Heur, Parent, node(Child, [], Effects, 0, _), H)
+               ),
+            Hs).
+
 test(lcfr_costs_of_fluents_by_hand, Costs == [3-1, 2-2, 2-3]) :-
     % on(c, table): the moves of c from a and from b, and for finish
     % step 1; on(a, b): the moves of a from the table and from c
