@@ -2689,7 +2689,45 @@ must_have_preconditions(Domain, A) :-
 %   solution), inequalities join the constraints.
 
 add_conditions(Ctx, Cs, N, Agenda, W, DC0, DC) :-
-    add_conditions(Cs, Ctx, N, Agenda, 0, W, DC0, DC).
+    (   condition_kinds(Ctx, Cs, goals(W0))
+    ->  conditions_goals(Cs, N, Agenda),
+        W = W0,
+        DC = DC0
+    ;   add_conditions(Cs, Ctx, N, Agenda, 0, W, DC0, DC)
+    ).
+
+%   Kinds: goals(W) when each of the conditions Cs becomes a goal (none
+%   is an inequality or derived), W of them not fluents; `other`
+%   otherwise.  A condition's kind is its predicate's (classify/3), so
+%   Kinds depends only on the variant of Cs and is memoised in the
+%   context's trie (under a key no domain goal has): the same
+%   preconditions come with every new step of an action.  The
+%   conditions are classified in order up to the first that is not a
+%   goal, as add_conditions/8 does, so one it would not reach is not
+%   classified.
+condition_kinds(Ctx, Cs, Kinds) :-
+    ctx_memo(Ctx, Memo),
+    Key = '$pop_condition_kinds'(Cs),
+    (   trie_lookup(Memo, Key, Kinds0)
+    ->  Kinds = Kinds0
+    ;   goal_kinds(Cs, Ctx, 0, Kinds),
+        trie_insert(Memo, Key, Kinds)
+    ).
+
+goal_kinds([], _, W, goals(W)).
+goal_kinds([C|Cs], Ctx, W0, Kinds) :-
+    classify(Ctx, C, Kind),
+    (   ( Kind == inequality ; Kind == derived )
+    ->  Kinds = other
+    ;   Kind == fluent
+    ->  goal_kinds(Cs, Ctx, W0, Kinds)
+    ;   W1 is W0 + 1,
+        goal_kinds(Cs, Ctx, W1, Kinds)
+    ).
+
+conditions_goals([], _, []).
+conditions_goals([C|Cs], N, [goal(C, N)|Gs]) :-
+    conditions_goals(Cs, N, Gs).
 
 add_conditions([], _, _, [], W, W, DC, DC).
 add_conditions([C|Cs], Ctx, N, Agenda, W0, W, DC0, DC) :-

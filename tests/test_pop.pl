@@ -970,6 +970,21 @@ test(one_pass_costs_agree_with_the_general_ones) :-
                assertion(LCosts == General)
            )).
 
+test(conditions_of_a_new_step_by_their_kinds_memoised) :-
+    % on/2 and clear/1 are fluents; asked twice (the second time from
+    % the memo), the goals of step 3 with the very variables given;
+    % with an inequality, the general case: it joins the constraints
+    node_context(plan([], [], [], [], []), Ctx),
+    forall(between(1, 2, _),
+           (   pop:add_conditions(Ctx, [on(X, Y), clear(X)], 3, Agenda, W, [], DC),
+               assertion(Agenda == [goal(on(X, Y), 3), goal(clear(X), 3)]),
+               assertion(W-DC == 0-[])
+           )),
+    pop:condition_kinds(Ctx, [on(_, _), clear(_)], Kinds),
+    assertion(Kinds == goals(0)),
+    pop:add_conditions(Ctx, [on(B, F), F \= table], 2, Agenda2, W2, [], DC2),
+    assertion(Agenda2-W2-DC2 == [goal(on(B, F), 2)]-0-[F \= table]).
+
 test(effects_of_a_new_step_merged_into_the_parents) :-
     % the index of a child, its parent's with the new step merged in,
     % is the index built from the child's plan; a lifted step is kept
