@@ -2956,8 +2956,7 @@ grow_orderings(K, Ord0, Ord) :-
     (   K =< K0
     ->  Ord = Ord0
     ;   N is K - K0,
-        length(Zeros, N),
-        maplist(=(0), Zeros),
+        zeros(N, Zeros),
         Succ0 =.. [s|S0],
         Pred0 =.. [p|P0],
         append(S0, Zeros, S),
@@ -2965,6 +2964,14 @@ grow_orderings(K, Ord0, Ord) :-
         Succ =.. [s|S],
         Pred =.. [p|P],
         Ord = ord(Succ, Pred)
+    ).
+
+zeros(N, Zeros) :-
+    (   N =:= 0
+    ->  Zeros = []
+    ;   Zeros = [0|Zeros1],
+        N1 is N - 1,
+        zeros(N1, Zeros1)
     ).
 
 %!  before(+A, +B, +Ord) is semidet.
@@ -3136,8 +3143,10 @@ link_threat(Ctx, plan(As, Os, _, _, _), L, threat(S, L)) :-
 
 is_threat(Ctx, plan(As, Os, _, _, _), threat(S, L)) :-
     ctx_deletes(Ctx, true),
+    L = cl(A, P, B),
+    possibly_between(S, A, B, Os),
     memberchk_step(S, As, Act),
-    threatens(Ctx, Os, S, Act, L).
+    has_effect(Ctx, deletes, Act, P).
 
 %   Step S, of action Act, threatens the link if it may come between
 %   its ends and deletes something that unifies with the link's fluent.
