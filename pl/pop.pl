@@ -1713,8 +1713,11 @@ reusable(Ctx, W, Adders, goal(P, N)) :-
 %   index(Relation, Map, Lifted, Os): a plan's steps by their effects of
 %   Relation (`achieves` or `deletes`), for the many open conditions
 %   and links asked about: Map the ground effects of its ground steps,
-%   ordered, each as Atom-Steps, Steps the set of steps (a bitset as in
-%   the orderings); Lifted e(M, A) for each other step M of action A
+%   each as Atom-Steps, Steps the set of steps (a bitset as in the
+%   orderings), the steps indexed last in front: an atom's first entry
+%   has all of its steps, the entries behind it (a subset each) are
+%   shadowed, so a step's effects go in front of a map it shares with
+%   the index it came from; Lifted e(M, A) for each other step M of action A
 %   (its action or an effect had variables when the step was indexed);
 %   Os the plan's orderings.  A step that a later binding grounds stays
 %   in Lifted, where has_effect/4 gives it the same effects.
@@ -1734,7 +1737,8 @@ effects_index(deletes, effects(_, eff(Map, Lifted)), plan(_, Os, _, _, _),
 %   they add and delete.
 
 plan_effects(Ctx, plan(As, _, _, _, _), Effects) :-
-    foldl(step_effects(Ctx), As, effects(eff([], []), eff([], [])), Effects).
+    reverse(As, Oldest),
+    foldl(step_effects(Ctx), Oldest, effects(eff([], []), eff([], [])), Effects).
 
 %   Effects with the step K of Plan added.
 plan_step_effects(Ctx, K, plan(As, _, _, _, _), Effects0, Effects) :-
@@ -1749,34 +1753,22 @@ relation_step_effects(Ctx, Relation, M, A, eff(Map0, Lifted0), eff(Map, Lifted))
     (   ground(A),
         action_effects(Ctx, Relation, A, Es),
         ground(Es)
-    ->  sort(Es, Sorted),
-        Bit is (1 << M),
-        merge_effects(Sorted, Bit, Map0, Map),
+    ->  Bit is (1 << M),
+        add_effects(Es, Bit, Map0, Map),
         Lifted = Lifted0
     ;   Map = Map0,
         Lifted = [e(M, A)|Lifted0]
     ).
 
-%   Map is Map0 (ordered Atom-Steps) with the step Bit among the steps of
-%   each atom of the ordered set Es.
-merge_effects([], _, Map, Map).
-merge_effects([E|Es], Bit, Map0, Map) :-
-    merge_effect(Map0, E, Es, Bit, Map).
-
-merge_effect([], E, Es, Bit, [E-Bit|Map]) :-
-    merge_effects(Es, Bit, [], Map).
-merge_effect([E0-B0|Map0], E, Es, Bit, Map) :-
-    compare(Order, E0, E),
-    (   Order == (<)
-    ->  Map = [E0-B0|Map1],
-        merge_effect(Map0, E, Es, Bit, Map1)
-    ;   Order == (=)
-    ->  B is B0 \/ Bit,
-        Map = [E0-B|Map1],
-        merge_effects(Es, Bit, Map0, Map1)
-    ;   Map = [E-Bit|Map1],
-        merge_effects(Es, Bit, [E0-B0|Map0], Map1)
-    ).
+%   Map is Map0 with the step Bit among the steps of each atom of Es, a
+%   new first entry for each.
+add_effects([], _, Map, Map).
+add_effects([E|Es], Bit, Map0, Map) :-
+    (   memberchk(E-B0, Map0)
+    ->  B is B0 \/ Bit
+    ;   B = Bit
+    ),
+    add_effects(Es, Bit, [E-B|Map0], Map).
 
 %   Bits: the steps of the index with an effect that unifies with P.
 effect_step_bits(Ctx, index(Relation, Map, Lifted, _), P, Bits) :-

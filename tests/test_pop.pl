@@ -873,10 +873,11 @@ node_context(Plan, Ctx) :-
     pop:make_context(blocks, S, Plan, Ctx).
 
 test(effects_of_steps_by_hand,
-     [Adds, Dels] == [[clear(a)-2, clear(table)-4, on(a, b)-4, on(c, table)-2],
-                      [clear(b)-4, clear(table)-2, on(a, table)-4, on(c, a)-2]]) :-
+     [Adds, Dels] == [[clear(table)-4, on(a, b)-4, clear(a)-2, on(c, table)-2],
+                      [clear(b)-4, on(a, table)-4, clear(table)-2, on(c, a)-2]]) :-
     % step 1 moves c from a to the table (bit 2), step 2 a from the
-    % table onto b (bit 4); each atom with the set of its steps
+    % table onto b (bit 4); each atom with the set of its steps, the
+    % step indexed last (2) in front
     P = plan([act(2, move(a, table, b)), act(1, move(c, a, table))], [], [], [], []),
     node_context(P, Ctx),
     pop:plan_effects(Ctx, P, effects(eff(Adds, []), eff(Dels, []))).
@@ -986,9 +987,11 @@ test(conditions_of_a_new_step_by_their_kinds_memoised) :-
     assertion(Agenda2-W2-DC2 == [goal(on(B, F), 2)]-0-[F \= table]).
 
 test(effects_of_a_new_step_merged_into_the_parents) :-
-    % the index of a child, its parent's with the new step merged in,
+    % the index of a child, its parent's with the new step in front,
     % is the index built from the child's plan; a lifted step is kept
-    % apart and found by its effects; steps 1 and 3 both clear a
+    % apart and found by its effects; steps 1 and 3 both clear a: the
+    % first entry of clear(a) has both, step 1's behind it is shadowed
+    % (and shared with the parent's index)
     P1 = plan([act(1, move(c, a, table))], [], [], [], []),
     P3 = plan([act(3, move(b, a, c)), act(2, move(_, _, a)), act(1, move(c, a, table))],
               [], [], [], []),
@@ -999,7 +1002,10 @@ test(effects_of_a_new_step_merged_into_the_parents) :-
     pop:plan_effects(Ctx, P3, Scratch),
     assertion(E3 =@= Scratch),
     E3 = effects(eff(Adds, Lifted), _),
-    assertion(Adds == [clear(a)-10, on(b, c)-8, on(c, table)-2]),
+    assertion(Adds == [clear(a)-10, on(b, c)-8, clear(a)-2, on(c, table)-2]),
+    E1 = effects(eff(Adds1, []), _),
+    Adds = [_, _|Tail],
+    assertion(same_term(Tail, Adds1)),
     assertion(Lifted = [e(2, move(_, _, a))]),
     pop:orderings_in([act(1, x), act(2, y), act(3, z)], [], Ord),
     pop:effects_index(achieves, E3, plan([], Ord, [], [], []), Index),
