@@ -16,13 +16,12 @@
             op(1150, xfx, <<)
           ]).
 :- use_module(library(apply), [foldl/4, include/3, exclude/3, maplist/3]).
-:- use_module(library(lists), [member/2, append/2, append/3, max_list/2, select/3, nth1/3, nth1/4,
+:- use_module(library(lists), [member/2, append/2, append/3, select/3, nth1/3, nth1/4,
                                reverse/2, last/2]).
 :- use_module(library(assoc), [empty_assoc/1, get_assoc/3, put_assoc/4, list_to_assoc/2,
                                 assoc_to_values/2]).
 :- use_module(library(aggregate), [aggregate_all/3]).
 :- use_module(library(heaps), [empty_heap/1, add_to_heap/4, get_from_heap/4, heap_size/2]).
-:- use_module(library(nb_set), [empty_nb_set/1, add_nb_set/3]).
 :- use_module(library(pairs), [pairs_values/2, group_pairs_by_key/2]).
 :- use_module(library(option), [option/3]).
 :- use_module(library(error), [must_be/2, domain_error/2, existence_error/2]).
@@ -517,7 +516,10 @@ plan_estimate(Domain0, State, Plan, Heuristic, H) :-
     make_context(Domain, State, Plan, Ctx),
     Plan = plan(As, Os, Ls, Agenda, DC),
     orderings_in(As, Os, Ord),
-    plan_h(Ctx, Heuristic, plan(As, Ord, Ls, Agenda, DC), H).
+    Plan1 = plan(As, Ord, Ls, Agenda, DC),
+    plan_effects(Ctx, Plan1, Effects),
+    waiting_count(Ctx, Agenda, W),
+    plan_h(Ctx, Heuristic, node(Plan1, [], Effects, W, _), H).
 
 %!  pddl_search_options(-Options) is det.
 %
@@ -544,7 +546,8 @@ pddl_portfolio([ [search(forward), slice(100000)],
 
 %   run(Cfg, Heap, Seq, Seen, Counts): one strategy's search, its open
 %   list holding the roots.  Each strategy has its own set of plans
-%   seen: a plan one strategy has queued is not thereby done for another.
+%   seen, a trie of their keys (plan_key/3): a plan one strategy has
+%   queued is not thereby done for another.
 %   A forward run (search(forward)) keeps fseen(Task, Reached, Closed)
 %   in the place of Seen (see "Forward chaining"); one whose task does not
 %   apply to the plan is left out.
@@ -558,7 +561,7 @@ start_run(Ctx, Roots, Options, Strategy, Runs0, Runs) :-
         ;   Runs0 = Runs
         )
     ;   empty_heap(Heap0),
-        empty_nb_set(Seen),
+        trie_new(Seen),
         foldl(push_node(Ctx, Cfg, Seen), Roots, Heap0-0, Heap-Seq),
         length(Roots, NRoots),
         Runs0 = [run(Cfg, Heap, Seq, Seen, counts(0, NRoots))|Runs]
@@ -1538,7 +1541,7 @@ fluent_cost(Ctx, P, Cost) :-
     ;   Cost = inf
     ).
 
-%!  plan_h(+Ctx, +Heuristic, +Plan, -H) is semidet.
+%!  plan_h(+Ctx, +Heuristic, +Node, -H) is semidet.
 %
 %   The estimate of Heuristic (`add`, `addr` or `ff`, see the module
 %   header) of Plan's open conditions; fails if one of
@@ -1547,22 +1550,73 @@ fluent_cost(Ctx, P, Cost) :-
 %   reachable ground instances: a lifted condition alone (`clear(X)`)
 %   would cost as little as its cheapest instance anywhere, and a plan
 %   of lifted steps would look almost done.  A lifted step with no
-%   reachable instance fails the plan.
+%   reachable instance fails the plan.  Node is node(Plan, _, Effects,
+%   Waiting, _), as a search node holds it (the plan's effect index and
+%   the number of its open conditions that are not fluents).
 
-plan_h(Ctx, Heur, Plan, H) :-
+plan_h(Ctx, Heur, node(Plan, _, Effects, W, _), H) :-
+    Plan = plan(As, Ord, _, Agenda0, _),
+    (   ( Heur == addr ; Heur == add ),
+        W == 0,
+        nonvar(Ord),
+        Ord = ord(Succ, _),
+        nonvar(Effects),
+        Effects = effects(eff(Map, Lifted), _),
+        Lifted == [],
+        ground(As)
+    ->  ctx_relaxed(Ctx, h(Costs, _, _, _)),
+        ground_fluents_h(Agenda0, Heur, Ctx, Costs, Map, Succ, 0, H)
+    ;   any_plan_h(Ctx, Heur, Plan, Effects, W, H)
+    ).
+
+any_plan_h(Ctx, Heur, Plan, Effects, W, H) :-
     Plan = plan(As, _, _, Agenda0, _),
     (   Heur == add
     ->  Agenda = Agenda0
-    ;   plan_effect_index(Ctx, achieves, Plan, Adders),
-        exclude(reusable(Ctx, Adders), Agenda0, Agenda)
+    ;   effects_index(achieves, Effects, Plan, Adders),
+        exclude(reusable(Ctx, W, Adders), Agenda0, Agenda)
     ),
-    foldl(step_goals_cost(Ctx, Agenda), As, 0, H1),
-    include(goal_of_ground_step(As), Agenda, Direct),
+    (   ground(As)
+    ->  H1 = 0,
+        Direct = Agenda
+    ;   foldl(step_goals_cost(Ctx, Agenda), As, 0, H1),
+        include(goal_of_ground_step(As), Agenda, Direct)
+    ),
     (   Heur == ff
-    ->  relaxed_plan_cost(Ctx, Direct, H2)
-    ;   goals_cost(Ctx, Direct, H2)
+    ->  relaxed_plan_cost(Ctx, W, Direct, H2)
+    ;   goals_cost(Ctx, W, Direct, H2)
     ),
     H is H1 + H2.
+
+%   h_add (Heur `add`) or ADDR (`addr`) of a plan of ground steps,
+%   every open condition a fluent (W = 0), Map the ground adds index of
+%   its steps (plan_effects/3) with no lifted step, Succ the successor
+%   sets: the sum, in agenda order, of the h_add costs (fluent_cost/3,
+%   from the trie Costs) of the conditions, with ADDR only those no
+%   step supplies (reusable/4), in one pass; a condition with variables
+%   is costed as plan_h/4's general case does.
+ground_fluents_h([], _, _, _, _, _, H, H).
+ground_fluents_h([goal(P, N)|Gs], Heur, Ctx, Costs, Map, Succ, H0, H) :-
+    (   ground(P)
+    ->  (   Heur == addr,
+            memberchk(P-Bits, Map),
+            (   integer(N)
+            ->  arg(N, Succ, S),
+                Bits /\ \ (S \/ (1 << N)) =\= 0
+            ;   true
+            )
+        ->  H1 = H0
+        ;   trie_lookup(Costs, P, C),
+            H1 is H0 + C
+        )
+    ;   Index = index(achieves, Map, [], ord(Succ, _)),
+        (   Heur == addr,
+            reusable(Ctx, 0, Index, goal(P, N))
+        ->  H1 = H0
+        ;   goal_cost(Ctx, 0, goal(P, N), H0, H1)
+        )
+    ),
+    ground_fluents_h(Gs, Heur, Ctx, Costs, Map, Succ, H1, H).
 
 %   hFF (Hoffmann & Nebel's FF heuristic, over a partial plan's open
 %   conditions as in RePOP): the cost of a relaxed plan that achieves
@@ -1571,12 +1625,12 @@ plan_h(Ctx, Heur, Plan, H) :-
 %   it serves; an open condition that a step of the plan can supply was
 %   left out by the caller (reuse), an atom of State costs nothing.  A
 %   lifted condition costs its h_add.  Fails when a goal is unreachable.
-relaxed_plan_cost(Ctx, Goals, H) :-
-    foldl(relaxed_goal(Ctx), Goals, rp([], [], 0), rp(_, Actions, H0)),
+relaxed_plan_cost(Ctx, W, Goals, H) :-
+    foldl(relaxed_goal(Ctx, W), Goals, rp([], [], 0), rp(_, Actions, H0)),
     foldl(step_cost_of(Ctx), Actions, H0, H).
 
-relaxed_goal(Ctx, goal(P, _), RP0, RP) :-
-    classify(Ctx, P, Kind),
+relaxed_goal(Ctx, W, goal(P, _), RP0, RP) :-
+    agenda_kind(Ctx, W, P, Kind),
     (   Kind \== fluent
     ->  RP = RP0
     ;   ground(P)
@@ -1646,48 +1700,78 @@ fluent_cost_sum(Ctx, P, H0, H) :-
 
 %   ADDR: an open fluent condition that an existing step can supply
 %   costs nothing.
-reusable(Ctx, Adders, goal(P, N)) :-
-    classify(Ctx, P, fluent),
+reusable(Ctx, W, Adders, goal(P, N)) :-
+    agenda_kind(Ctx, W, P, fluent),
     step_has(Ctx, Adders, N, P),
     !.
 
 %   index(Relation, Map, Lifted, Os): a plan's steps by their effects of
-%   Relation (`achieves` or `deletes`), built once for the many open
-%   conditions asked about: Map the ground effects of its ground steps,
+%   Relation (`achieves` or `deletes`), for the many open conditions
+%   and links asked about: Map the ground effects of its ground steps,
 %   ordered, each as Atom-Steps, Steps the set of steps (a bitset as in
 %   the orderings); Lifted e(M, A) for each other step M of action A
-%   (its action or an effect has variables); Os the plan's orderings.
-plan_effect_index(Ctx, Relation, plan(As, Os, _, _, _), index(Relation, Map, Lifted, Os)) :-
-    foldl(step_effect_pairs(Ctx, Relation), As, Pairs-Lifted, []-[]),
-    msort(Pairs, Sorted),
-    group_step_bits(Sorted, Map).
+%   (its action or an effect had variables when the step was indexed);
+%   Os the plan's orderings.  A step that a later binding grounds stays
+%   in Lifted, where has_effect/4 gives it the same effects.
+%
+%   A search node carries effects(Adds, Dels), each eff(Map, Lifted),
+%   the index without the orderings: the search adds a step, never
+%   removes one, so a child's effects are its parent's with the new
+%   step's merged in (plan_step_effects/5), not rebuilt from the plan.
+effects_index(achieves, effects(eff(Map, Lifted), _), plan(_, Os, _, _, _),
+              index(achieves, Map, Lifted, Os)).
+effects_index(deletes, effects(_, eff(Map, Lifted)), plan(_, Os, _, _, _),
+              index(deletes, Map, Lifted, Os)).
 
-step_effect_pairs(Ctx, Relation, act(M, A), Pairs0-Lifted0, Pairs-Lifted) :-
+%!  plan_effects(+Ctx, +Plan, -Effects) is det.
+%
+%   Effects is effects(Adds, Dels), the index of Plan's steps by what
+%   they add and delete.
+
+plan_effects(Ctx, plan(As, _, _, _, _), Effects) :-
+    foldl(step_effects(Ctx), As, effects(eff([], []), eff([], [])), Effects).
+
+%   Effects with the step K of Plan added.
+plan_step_effects(Ctx, K, plan(As, _, _, _, _), Effects0, Effects) :-
+    memberchk_step(K, As, A),
+    step_effects(Ctx, act(K, A), Effects0, Effects).
+
+step_effects(Ctx, act(M, A), effects(Adds0, Dels0), effects(Adds, Dels)) :-
+    relation_step_effects(Ctx, achieves, M, A, Adds0, Adds),
+    relation_step_effects(Ctx, deletes, M, A, Dels0, Dels).
+
+relation_step_effects(Ctx, Relation, M, A, eff(Map0, Lifted0), eff(Map, Lifted)) :-
     (   ground(A),
         action_effects(Ctx, Relation, A, Es),
         ground(Es)
-    ->  effect_pairs(Es, M, Pairs0, Pairs),
-        Lifted0 = Lifted
-    ;   Pairs0 = Pairs,
-        Lifted0 = [e(M, A)|Lifted]
+    ->  sort(Es, Sorted),
+        Bit is (1 << M),
+        merge_effects(Sorted, Bit, Map0, Map),
+        Lifted = Lifted0
+    ;   Map = Map0,
+        Lifted = [e(M, A)|Lifted0]
     ).
 
-effect_pairs([], _, Pairs, Pairs).
-effect_pairs([E|Es], M, [E-M|Pairs0], Pairs) :-
-    effect_pairs(Es, M, Pairs0, Pairs).
+%   Map is Map0 (ordered Atom-Steps) with the step Bit among the steps of
+%   each atom of the ordered set Es.
+merge_effects([], _, Map, Map).
+merge_effects([E|Es], Bit, Map0, Map) :-
+    merge_effect(Map0, E, Es, Bit, Map).
 
-group_step_bits([], []).
-group_step_bits([E-M|Pairs], [E-Bits|Map]) :-
-    B0 is (1 << M),
-    same_effect_bits(Pairs, E, B0, Bits, Rest),
-    group_step_bits(Rest, Map).
-
-same_effect_bits([E1-M|Pairs], E, B0, Bits, Rest) :-
-    E1 == E,
-    !,
-    B1 is B0 \/ (1 << M),
-    same_effect_bits(Pairs, E, B1, Bits, Rest).
-same_effect_bits(Pairs, _, Bits, Bits, Pairs).
+merge_effect([], E, Es, Bit, [E-Bit|Map]) :-
+    merge_effects(Es, Bit, [], Map).
+merge_effect([E0-B0|Map0], E, Es, Bit, Map) :-
+    compare(Order, E0, E),
+    (   Order == (<)
+    ->  Map = [E0-B0|Map1],
+        merge_effect(Map0, E, Es, Bit, Map1)
+    ;   Order == (=)
+    ->  B is B0 \/ Bit,
+        Map = [E0-B|Map1],
+        merge_effects(Es, Bit, Map0, Map1)
+    ;   Map = [E-Bit|Map1],
+        merge_effects(Es, Bit, [E0-B0|Map0], Map1)
+    ).
 
 %   Bits: the steps of the index with an effect that unifies with P.
 effect_step_bits(Ctx, index(Relation, Map, Lifted, _), P, Bits) :-
@@ -1791,11 +1875,11 @@ ground_instance(Ctx, A) :-
     instance_candidates(Ctx, A, Instances),
     member(A, Instances).
 
-goals_cost(Ctx, Goals, H) :-
-    foldl(goal_cost(Ctx), Goals, 0, H).
+goals_cost(Ctx, W, Goals, H) :-
+    foldl(goal_cost(Ctx, W), Goals, 0, H).
 
-goal_cost(Ctx, goal(P, _), H0, H) :-
-    classify(Ctx, P, Kind),
+goal_cost(Ctx, W, goal(P, _), H0, H) :-
+    agenda_kind(Ctx, W, P, Kind),
     (   Kind == fluent
     ->  fluent_cost(Ctx, P, C),
         C \== inf,
@@ -1807,18 +1891,44 @@ goal_cost(Ctx, goal(P, _), H0, H) :-
                  *           SEARCH             *
                  *******************************/
 
-%   node(Plan, Threats): Threats the threat(Step, Link) pairs found so
-%   far and not yet known to be resolved.
+%   node(Plan, Threats, Effects, Waiting, Key): Threats the
+%   threat(Step, Link) pairs found so far and not yet known to be
+%   resolved, Effects Plan's steps indexed by their effects
+%   (plan_effects/3), Waiting the number of Plan's open conditions that
+%   are not fluents (static relations and tests waiting for bindings),
+%   Key Plan's key in the set of plans seen (plan_key/3).  A
+%   condition's kind is its predicate's, fixed for the call, so a
+%   child's Waiting is its parent's, less the condition resolved or
+%   proved, plus the new step's: with none waiting, no open condition
+%   need be classified.
 
-root_node(Ctx, Plan0, DB, node(Plan, Threats)) :-
+root_node(Ctx, Plan0, DB, node(Plan, Threats, Effects, W, Key)) :-
     Plan0 = plan(As, Os, Ls, Agenda0, DC0),
     check_constraints(DC0, DC1),
     normalise_agenda(Ctx, Agenda0, DC1, Agenda1, DC2),
     orderings_in(As, Os, Ord),
-    propagate(Ctx, plan(As, Ord, Ls, Agenda1, DC2), Plan),
+    waiting_count(Ctx, Agenda1, W0),
+    propagate(Ctx, plan(As, Ord, Ls, Agenda1, DC2), W0, Plan, W),
     length(As, NA),
     NA =< DB,
-    all_threats(Ctx, Plan, Threats).
+    all_threats(Ctx, Plan, Threats),
+    plan_effects(Ctx, Plan, Effects),
+    plan_key(Ctx, Plan, Key).
+
+%   W: the goals of Agenda that are not fluents.
+waiting_count(Ctx, Agenda, W) :-
+    aggregate_all(count, ( member(goal(C, _), Agenda),
+                           \+ classify(Ctx, C, fluent)
+                         ),
+                  W).
+
+%   The kind of C, an open condition of a plan with W of them not
+%   fluents.
+agenda_kind(Ctx, W, C, Kind) :-
+    (   W == 0
+    ->  Kind = fluent
+    ;   classify(Ctx, C, Kind)
+    ).
 
 %   Re-classify an agenda given from outside: derived goals are expanded
 %   and inequalities move to the constraints.
@@ -1833,12 +1943,10 @@ normalise_agenda(Ctx, [goal(C, N)|Gs], DC0, Agenda, DC) :-
 %   tie-break (h, or the work: the open conditions and threats still to
 %   resolve), and among equals the newest first.
 push_node(Ctx, Cfg, Seen, Node, Heap0-Seq0, Heap-Seq) :-
-    Node = node(Plan, Threats),
-    plan_key(Plan, Key),
-    add_nb_set(Key, Seen, New),
+    Node = node(Plan, Threats, _, _, Key),
     cfg_heuristic(Cfg, Heur),
-    (   New == true,
-        plan_h(Ctx, Heur, Plan, H)
+    (   trie_insert(Seen, Key),
+        plan_h(Ctx, Heur, Node, H)
     ->  plan_cost(Ctx, Plan, G),
         cfg_search(Cfg, Search),
         (   Search == astar
@@ -1897,10 +2005,150 @@ action_cost(Ctx, A, Cost) :-
     ;   Cost = 1
     ).
 
-%   The key of a plan in the set of plans seen: the SHA1 of its variant,
-%   leaving out the predecessor sets, which the successor sets determine.
-plan_key(plan(As, ord(Succ, _), Ls, Agenda, DC), Key) :-
-    variant_sha1(key(As, Succ, Ls, Agenda, DC), Key).
+                 /*******************************
+                 *        DUPLICATE KEYS        *
+                 *******************************/
+
+%   A plan's key in the set of plans seen.  Two plans have equal keys
+%   exactly when they are variants of each other, leaving out the
+%   predecessor sets (the successor sets determine them): the same
+%   steps, links, agenda and constraints, as lists, and orderings.
+%
+%   A ground plan without constraints (every plan of a ground task once
+%   its steps are grounded) has an exact key, not a hash:
+%   keys(AsDigits, LsDigits, AgendaDigits, Succ).  Each list is one
+%   integer whose digits, from the lowest, are its elements from the
+%   head, every digit of a fixed width and never 0 (plan_digit/4: step
+%   indices, and numbers for the terms, term_number/3 numbering each
+%   distinct ground action or fluent of the call from 1), so an integer
+%   is the digits of exactly one list: equal keys are equal plans, no
+%   collision to check.  A child's key is its parent's edited where the
+%   refinement changed the plan (edited_key/8): a new step, link or
+%   goal goes in front, a shift and an or; the resolved goal is cut out
+%   at its digit.  What it costs does not grow with the plan, where
+%   hashing the plan's term does.
+%
+%   Any other plan (with variables or constraints, or a step index or a
+%   term number too large for its field) is keyed by the SHA1 of its
+%   variant (variant_sha1/2), as exact as SHA1.  Groundness is the same
+%   for variants, and a digit key is a function of the plan, so the two
+%   kinds of key never stand for the same plan.
+
+plan_key(Ctx, Plan, Key) :-
+    (   digit_key(Ctx, Plan, Key0)
+    ->  Key = Key0
+    ;   Plan = plan(As, ord(Succ, _), Ls, Agenda, DC),
+        variant_sha1(key(As, Succ, Ls, Agenda, DC), Key)
+    ).
+
+digit_key(Ctx, Plan, keys(HAs, HLs, HAg, Succ)) :-
+    Plan = plan(As, ord(Succ, _), Ls, Agenda, []),
+    ground(Plan),
+    list_digits(As, Ctx, step, 0, HAs),
+    list_digits(Ls, Ctx, link, 0, HLs),
+    list_digits(Agenda, Ctx, goal, 0, HAg).
+
+%   H: the digits of the elements of Kind of List in front of (below)
+%   the digits H0, the list's head lowest.
+list_digits([], _, _, H, H).
+list_digits([E|Es], Ctx, Kind, H0, H) :-
+    list_digits(Es, Ctx, Kind, H0, H1),
+    plan_digit(Ctx, Kind, E, D),
+    digit_width(Kind, Width),
+    H is D \/ (H1 << Width).
+
+%   Key: the key of Plan, the child of a ground parent with key Key0
+%   through Flaw, which put NewAs, NewLs and NewAgenda in front of the
+%   parent's lists (child_delta/5); fails unless the parent has a digit
+%   key and the child is ground without constraints (the parent's part
+%   is ground, so the new elements tell).
+edited_key(Ctx, Key0, Flaw, NewAs, NewLs, NewAgenda, Plan, keys(HAs, HLs, HAg, Succ)) :-
+    Key0 = keys(HAs0, HLs0, HAg0, _),
+    Plan = plan(_, ord(Succ, _), _, _, []),
+    ground(NewAs-NewLs-NewAgenda),
+    list_digits(NewAs, Ctx, step, HAs0, HAs),
+    list_digits(NewLs, Ctx, link, HLs0, HLs),
+    (   Flaw = goal(_, _, _, I)
+    ->  digit_width(goal, GW),
+        cut_digit(HAg0, GW, I, HAg1)
+    ;   HAg1 = HAg0
+    ),
+    list_digits(NewAgenda, Ctx, goal, HAg1, HAg).
+
+%   H: H0 without its I-th digit (of Width bits) from the lowest.
+cut_digit(H0, Width, I, H) :-
+    LowBits is Width*(I - 1),
+    H is (H0 /\ ((1 << LowBits) - 1)) \/ ((H0 >> (LowBits + Width)) << LowBits).
+
+%   A digit: step indices (`start` and `finish` are 0) in the low
+%   fields of index_bits/1 each, a term's number above them: a step its
+%   index, a goal its step's, a link both ends'.  A width is
+%   number_bits/1 plus index_bits/1 per index.
+digit_width(step, 48).
+digit_width(goal, 48).
+digit_width(link, 68).
+
+%   Step indices below 2^20, a million steps; distinct ground actions
+%   and fluents of one call below 2^28.
+index_bits(20).
+number_bits(28).
+
+plan_digit(Ctx, step, act(K, A), D) :-
+    index_field(step, K, KD),
+    number_field(Ctx, A, N),
+    index_bits(IB),
+    D is (N << IB) \/ KD.
+plan_digit(Ctx, link, cl(From, P, To), D) :-
+    index_field(step, From, FD),
+    index_field(finish, To, TD),
+    number_field(Ctx, P, N),
+    index_bits(IB),
+    D is (((N << IB) \/ FD) << IB) \/ TD.
+plan_digit(Ctx, goal, goal(C, M), D) :-
+    index_field(finish, M, MD),
+    number_field(Ctx, C, N),
+    index_bits(IB),
+    D is (N << IB) \/ MD.
+
+%   KD: the field of step K where Pseudo, `step` for a producer
+%   (`start` or a step) or `finish` for a consumer (a step or `finish`),
+%   is the pseudo-step that field may hold as 0.
+index_field(Pseudo, K, KD) :-
+    (   integer(K)
+    ->  index_bits(IB),
+        K > 0,
+        K < (1 << IB),
+        KD = K
+    ;   Pseudo == step
+    ->  K == start,
+        KD = 0
+    ;   K == finish,
+        KD = 0
+    ).
+
+number_field(Ctx, T, N) :-
+    term_number(Ctx, T, N),
+    number_bits(NB),
+    N < (1 << NB).
+
+%!  term_number(+Ctx, +Term, -N) is det.
+%
+%   N numbers the ground Term among the terms numbered in this call,
+%   from 1, one number for each distinct term (kept in the context's
+%   trie, under keys no domain goal has).
+
+term_number(Ctx, T, N) :-
+    ctx_memo(Ctx, Memo),
+    (   trie_lookup(Memo, '$pop_number'(T), N0)
+    ->  N = N0
+    ;   (   trie_lookup(Memo, '$pop_numbers', Last)
+        ->  true
+        ;   Last = 0
+        ),
+        N is Last + 1,
+        trie_update(Memo, '$pop_numbers', N),
+        trie_insert(Memo, '$pop_number'(T), N)
+    ).
 
 search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     Limits = limits(DB, _, _, _),
@@ -1912,7 +2160,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     (   search_stops(Empty, Heap0, Seq0, Limits, Counts0, Outcome0)
     ->  Outcome = Outcome0
     ;   get_from_heap(Heap0, _, Node, Heap1),
-        Node = node(Plan, Threats0),
+        Node = node(Plan, Threats0, Effects, W, Key),
         live_threats(Plan, Ctx, Threats0, Threats),
         Expanded is Expanded0 + 1,
         (   Threats == [],
@@ -1920,7 +2168,7 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
         ->  Plan = plan(As, Ord, Ls, Agenda, DC),
             orderings_out(Ord, Os),
             Outcome = found(plan(As, Os, Ls, Agenda, DC), counts(Expanded, Generated0))
-        ;   findall(Child, refine(Ctx, DB, Cfg, node(Plan, Threats), Child), Children),
+        ;   expand(Ctx, DB, Cfg, node(Plan, Threats, Effects, W, Key), Children),
             length(Children, NC),
             Generated is Generated0 + NC,
             debug(cpop(search), 'expanded ~d: ~p, ~d children',
@@ -1960,26 +2208,134 @@ live_threats(Plan, Ctx, Threats0, Threats) :-
 %!  refine(+Ctx, +DB, +Cfg, +Node, -Child) is nondet.
 %
 %   Child resolves one flaw of Node, the one the strategy Cfg chooses
-%   (choose_flaw/5), with at most DB steps.
+%   (choose_flaw/4), with at most DB steps.
 
-refine(Ctx, DB, Cfg, node(Plan0, Threats0), Child) :-
-    choose_flaw(Cfg, Ctx, Plan0, Threats0, Flaw),
-    resolve_flaw(Flaw, Ctx, DB, Plan0, Threats0, Child).
+refine(Ctx, DB, Cfg, Node, Child) :-
+    choose_flaw(Cfg, Ctx, Node, Flaw),
+    resolve_flaw(Flaw, Ctx, DB, Node, Child0, Added),
+    child_effects(Ctx, Node, Added, Child0, Child1),
+    keyed_child(Ctx, Child1, Child).
 
-resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, Plan0, _, node(Plan, Threats)) :-
+%   Children: the children of Node, refine/5's solutions, in order.
+%   They are collected by findall/3, which copies each; the child of a
+%   ground parent shares most of it (the steps, links, agenda and threats
+%   before the refinement's: resolve_goal/7 and resolve_threat/5 put
+%   what they add in front, and nothing of a ground plan is bound), so
+%   of such a child only what is new is copied (child_delta/5) and put
+%   in front of the parent's parts again (delta_child/5).  A plan with a
+%   digit key is ground (plan_key/3), and a ground plan has no open
+%   condition waiting to be proved (a ground static relation or test is
+%   proved at once), so propagate/5 removes none of the parent's.
+expand(Ctx, DB, Cfg, Node, Children) :-
+    choose_flaw(Cfg, Ctx, Node, Flaw),
+    Node = node(_, _, _, W, Key),
+    (   W == 0,
+        Key = keys(_, _, _, _)
+    ->  findall(Delta, ( resolve_flaw(Flaw, Ctx, DB, Node, Child, Added),
+                         child_delta(Flaw, Node, Child, Added, Delta)
+                       ),
+                Deltas),
+        maplist(delta_child(Ctx, Flaw, Node), Deltas, Children)
+    ;   findall(Child, ( resolve_flaw(Flaw, Ctx, DB, Node, Child0, Added),
+                         child_effects(Ctx, Node, Added, Child0, Child1),
+                         keyed_child(Ctx, Child1, Child)
+                       ),
+                Children)
+    ).
+
+keyed_child(Ctx, node(Plan, Threats, Effects, W, _), node(Plan, Threats, Effects, W, Key)) :-
+    plan_key(Ctx, Plan, Key).
+
+%   A child's effect index: its parent's, with the new step's merged in
+%   when Added is its index (`none` when it added no step).
+child_effects(Ctx, node(_, _, Effects0, _, _), Added, node(Plan, Threats, _, W, Key),
+              node(Plan, Threats, Effects, W, Key)) :-
+    (   Added == none
+    ->  Effects = Effects0
+    ;   plan_step_effects(Ctx, Added, Plan, Effects0, Effects)
+    ).
+
+%   Delta: what Child, of a ground parent, holds that its parent does
+%   not: delta(As, Ls, Agenda, Threats, Ord, DC, W, Added) with As, Ls,
+%   Agenda and Threats the elements in front of those it shares with
+%   its parent (or with the flaw: the agenda without the goal resolved,
+%   the threats without the one resolved).  A child whose lists do not
+%   end in the shared ones (none does today) is kept whole, as
+%   whole(Child).
+child_delta(Flaw, node(plan(As0, _, Ls0, Agenda0, _), Threats0, _, _, _),
+            node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W, _), Added, Delta) :-
+    flaw_shared(Flaw, Agenda0, Threats0, AgendaShared, ThreatsShared),
+    (   shared_tail(As, As0, NewAs),
+        shared_tail(Ls, Ls0, NewLs),
+        shared_tail(Agenda, AgendaShared, NewAgenda),
+        shared_tail(Threats, ThreatsShared, NewThreats)
+    ->  Delta = delta(NewAs, NewLs, NewAgenda, NewThreats, Ord, DC, W, Added)
+    ;   Delta = whole(node(plan(As, Ord, Ls, Agenda, DC), Threats, _, W, _), Added)
+    ).
+
+%   The agenda and threats a child of Flaw shares.
+flaw_shared(threat(_, Threats), Agenda0, _, Agenda0, Threats).
+flaw_shared(goal(_, _, Agenda, _), _, Threats0, Agenda, Threats0).
+
+%   List is New in front of Shared, the very term (same_term/2).
+shared_tail(List, Shared, New) :-
+    (   same_term(List, Shared)
+    ->  New = []
+    ;   List = [X|Xs],
+        New = [X|New1],
+        shared_tail(Xs, Shared, New1)
+    ).
+
+delta_child(Ctx, Flaw, Node, Delta, Child) :-
+    Node = node(plan(As0, _, Ls0, Agenda0, _), Threats0, _, _, Key0),
+    (   Delta = delta(NewAs, NewLs, NewAgenda, NewThreats, Ord, DC, W, Added)
+    ->  flaw_shared(Flaw, Agenda0, Threats0, AgendaShared, ThreatsShared),
+        append(NewAs, As0, As),
+        append(NewLs, Ls0, Ls),
+        append(NewAgenda, AgendaShared, Agenda),
+        append(NewThreats, ThreatsShared, Threats),
+        Plan = plan(As, Ord, Ls, Agenda, DC),
+        (   edited_key(Ctx, Key0, Flaw, NewAs, NewLs, NewAgenda, Plan, Key1)
+        ->  Key = Key1
+        ;   plan_key(Ctx, Plan, Key)
+        ),
+        Child0 = node(Plan, Threats, _, W, Key)
+    ;   Delta = whole(Child1, Added),
+        keyed_child(Ctx, Child1, Child0)
+    ),
+    child_effects(Ctx, Node, Added, Child0, Child).
+
+%   Child is a node with Effects unbound (child_effects/5 fills it),
+%   Added the index of the step the refinement added, or `none`.
+resolve_flaw(threat(threat(S, Link), Threats), Ctx, _, node(Plan0, _, _, W0, _),
+             node(Plan, Threats, _, W, _), none) :-
     resolve_threat(Ctx, S, Link, Plan0, Plan1),
-    propagate(Ctx, Plan1, Plan).
-resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, Plan0, Threats0, node(Plan, Threats)) :-
+    propagate(Ctx, Plan1, W0, Plan, W).
+resolve_flaw(goal(Goal, Kind, Agenda1, _), Ctx, DB, node(Plan0, Threats0, Effects0, W0, _),
+             node(Plan, Threats, _, W, _), Added) :-
     Plan0 = plan(As, Os, Ls, _, DC),
     resolve_goal(Kind, Ctx, DB, Goal, plan(As, Os, Ls, Agenda1, DC), Plan1, New),
-    propagate(Ctx, Plan1, Plan),
-    new_threats(Ctx, New, Plan, Threats1),
+    (   Kind == fluent
+    ->  W1 = W0
+    ;   W1 is W0 - 1
+    ),
+    (   New = step(_, _, NewWaiting)
+    ->  W2 is W1 + NewWaiting
+    ;   W2 = W1
+    ),
+    propagate(Ctx, Plan1, W2, Plan, W),
+    (   New = step(K, _, _)
+    ->  Added = K
+    ;   Added = none
+    ),
+    Effects0 = effects(_, Dels0),
+    new_threats(Ctx, New, Plan, Dels0, Threats1),
     append(Threats1, Threats0, Threats).
 
-%!  choose_flaw(+Cfg, +Ctx, +Plan, +Threats, -Flaw) is det.
+%!  choose_flaw(+Cfg, +Ctx, +Node, -Flaw) is det.
 %
 %   The flaw the strategy works on: threat(Threat, OtherThreats) or
-%   goal(Goal, Kind, OtherGoals).  With `lcfr` and `zlifo` a threat
+%   goal(Goal, Kind, OtherGoals, I), Goal the I-th of the agenda.  With `lcfr` and `zlifo` a threat
 %   comes first (the first one found, or with threat_order(lr) the one
 %   with the fewest resolutions), then an open condition as the flaw
 %   order says.  With `lcfr_loc_conf` (VHPOP's LCFR-Loc-Conf,
@@ -1989,10 +2345,10 @@ resolve_flaw(goal(Goal, Kind, Agenda1), Ctx, DB, Plan0, Threats0, node(Plan, Thr
 %   equals; with none of them, the open condition of the newest step
 %   (the local ones) with the fewest refinements.
 
-choose_flaw(Cfg, Ctx, Plan, Threats, Flaw) :-
+choose_flaw(Cfg, Ctx, node(Plan, Threats, Effects, W, _), Flaw) :-
     cfg_flaw_order(Cfg, Order),
     (   Order == lcfr_loc_conf
-    ->  conflict_first_flaw(Ctx, Plan, Threats, Flaw)
+    ->  conflict_first_flaw(Ctx, Plan, Threats, Effects, W, Flaw)
     ;   Threats = [T|Ts]
     ->  cfg_threat_order(Cfg, ThreatOrder),
         (   ThreatOrder == first
@@ -2003,8 +2359,9 @@ choose_flaw(Cfg, Ctx, Plan, Threats, Flaw) :-
             Flaw = threat(Threat, Others)
         )
     ;   Plan = plan(_, _, _, Agenda0, _),
-        select_flaw(Order, Ctx, Plan, Agenda0, Goal, Kind, Agenda),
-        Flaw = goal(Goal, Kind, Agenda)
+        effects_index(achieves, Effects, Plan, Adders),
+        select_flaw(Order, Ctx, W, Adders, Agenda0, I, Goal, Kind, Agenda),
+        Flaw = goal(Goal, Kind, Agenda, I)
     ).
 
 %   Cost-I for each threat: its number of resolutions.
@@ -2014,15 +2371,15 @@ threat_costs(Ctx, Plan, Threats, Costs) :-
                     ),
             Costs).
 
-conflict_first_flaw(Ctx, Plan, Threats, Flaw) :-
+conflict_first_flaw(Ctx, Plan, Threats, Effects, W, Flaw) :-
     Plan = plan(_, _, _, Agenda0, _),
     threat_costs(Ctx, Plan, Threats, TCosts),
-    plan_effect_index(Ctx, achieves, Plan, Adders),
-    plan_effect_index(Ctx, deletes, Plan, Deleters),
+    effects_index(achieves, Effects, Plan, Adders),
+    effects_index(deletes, Effects, Plan, Deleters),
     findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
-                      classify(Ctx, C, fluent),
+                      agenda_kind(Ctx, W, C, fluent),
                       step_has(Ctx, Deleters, N, C),
-                      flaw_cost(Ctx, Adders, C, N, Cost)
+                      flaw_cost(Ctx, W, Adders, C, N, Cost)
                     ),
             GCosts),
     (   TCosts == [],
@@ -2030,11 +2387,11 @@ conflict_first_flaw(Ctx, Plan, Threats, Flaw) :-
     ->  newest_step_goals(Agenda0, Local),
         findall(Cost-I, ( member(I, Local),
                           nth1(I, Agenda0, goal(C, N)),
-                          flaw_cost(Ctx, Adders, C, N, Cost)
+                          flaw_cost(Ctx, W, Adders, C, N, Cost)
                         ),
                 LCosts),
         min_cost_index(LCosts, I),
-        goal_flaw(Ctx, Agenda0, I, Flaw)
+        goal_flaw(Ctx, W, Agenda0, I, Flaw)
     ;   findall(Cost-t(I), member(Cost-I, TCosts), Ts),
         findall(Cost-g(I), member(Cost-I, GCosts), Gs),
         append(Ts, Gs, All),
@@ -2043,14 +2400,14 @@ conflict_first_flaw(Ctx, Plan, Threats, Flaw) :-
         ->  nth1(I, Threats, Threat, Others),
             Flaw = threat(Threat, Others)
         ;   Which = g(I),
-            goal_flaw(Ctx, Agenda0, I, Flaw)
+            goal_flaw(Ctx, W, Agenda0, I, Flaw)
         )
     ).
 
-goal_flaw(Ctx, Agenda0, I, goal(Goal, Kind, Agenda)) :-
+goal_flaw(Ctx, W, Agenda0, I, goal(Goal, Kind, Agenda, I)) :-
     nth1(I, Agenda0, Goal, Agenda),
     Goal = goal(C, _),
-    classify(Ctx, C, Kind).
+    agenda_kind(Ctx, W, C, Kind).
 
 %   The positions in the agenda of the goals of its newest step (the
 %   largest index, finish when it holds only goals of finish).
@@ -2066,16 +2423,20 @@ newest_step_goals(Agenda, Positions) :-
                ),
             Positions).
 
-select_flaw(Flaw, Ctx, Plan, Agenda0, Goal, Kind, Agenda) :-
-    plan_effect_index(Ctx, achieves, Plan, Adders),
-    findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
-                      flaw_cost(Ctx, Adders, C, N, Cost)
-                    ),
-            Costs),
+select_flaw(Flaw, Ctx, W, Adders, Agenda0, I, Goal, Kind, Agenda) :-
+    (   W == 0,
+        Adders = index(_, _, Lifted, _),
+        Lifted == []
+    ->  fluent_flaw_costs(Agenda0, 1, Ctx, Adders, Costs)
+    ;   findall(Cost-I, ( nth1(I, Agenda0, goal(C, N)),
+                          flaw_cost(Ctx, W, Adders, C, N, Cost)
+                        ),
+                Costs)
+    ),
     flaw_index(Flaw, Costs, Agenda0, I),
     nth1(I, Agenda0, Goal, Agenda),
     Goal = goal(C, _),
-    classify(Ctx, C, Kind).
+    agenda_kind(Ctx, W, C, Kind).
 
 flaw_index(lcfr, Costs, _, I) :-
     min_cost_index(Costs, I).
@@ -2091,11 +2452,14 @@ flaw_index(zlifo, Costs, _, I) :-
     ;   I = I0
     ).
 min_cost_index([C0-I0|Cs], I) :-
-    foldl([C-J, B0-K0, B-K]>>( cost_less(C, B0)
-                              -> B = C, K = J
-                              ;  B = B0, K = K0
-                              ),
-          Cs, C0-I0, _-I).
+    min_cost_index(Cs, C0, I0, I).
+
+min_cost_index([], _, I, I).
+min_cost_index([C-J|Cs], B0, K0, I) :-
+    (   cost_less(C, B0)
+    ->  min_cost_index(Cs, C, J, I)
+    ;   min_cost_index(Cs, B0, K0, I)
+    ).
 
 cost_less(A, B) :-
     B == inf,
@@ -2109,15 +2473,32 @@ cost_less(A, B) :-
 %   many ways as it has reachable ground instances adding the condition,
 %   so a condition only a new step can achieve is not mistaken for a
 %   forced choice.
-flaw_cost(Ctx, Adders, C, N, Cost) :-
-    classify(Ctx, C, Kind),
+flaw_cost(Ctx, W, Adders, C, N, Cost) :-
+    agenda_kind(Ctx, W, C, Kind),
     (   Kind == fluent
-    ->  aggregate_all(count, start_achiever(Ctx, C), FromStart),
+    ->  other_achievers(Ctx, C, Others),
         steps_having(Ctx, Adders, N, C, FromSteps),
-        new_step_count(Ctx, C, Steps),
-        Cost is FromStart + FromSteps + Steps
+        Cost is Others + FromSteps
     ;   condition_solutions(Ctx, Kind, C, Cost, _)
     ).
+
+%   Costs: Cost-I for the I-th goal of an agenda of fluents, from I0 on,
+%   its flaw_cost/6 with Adders, an index with no lifted step; a ground
+%   condition's steps are one look-up in the index's map.
+fluent_flaw_costs([], _, _, _, []).
+fluent_flaw_costs([goal(C, N)|Gs], I, Ctx, Adders, [Cost-I|Costs]) :-
+    (   ground(C)
+    ->  other_achievers(Ctx, C, Others),
+        Adders = index(_, Map, _, Ord),
+        (   memberchk(C-Bits, Map)
+        ->  before_mask(N, Ord, Mask),
+            Cost is Others + popcount(Bits /\ Mask)
+        ;   Cost = Others
+        )
+    ;   flaw_cost(Ctx, 0, Adders, C, N, Cost)
+    ),
+    I1 is I + 1,
+    fluent_flaw_costs(Gs, I1, Ctx, Adders, Costs).
 
 new_step_count(Ctx, P, Count) :-
     ctx_relaxed(Ctx, h(_, ByPI, _, Achievers)),
@@ -2135,6 +2516,28 @@ new_step_count(Ctx, P, Count) :-
                       Count)
     ;   Count = 0
     ).
+
+%   Count: the ways to support open condition P that do not depend on
+%   the plan, the atoms of Start that could and the reachable ground
+%   instances adding it (new_step_count/3); memoised for a ground P (in
+%   the context's trie, under a key no domain goal has): LCFR asks for
+%   every open condition of every plan.
+other_achievers(Ctx, P, Count) :-
+    (   ground(P)
+    ->  ctx_memo(Ctx, Memo),
+        Key = '$pop_other_achievers'(P),
+        (   trie_lookup(Memo, Key, Count0)
+        ->  Count = Count0
+        ;   other_achievers_(Ctx, P, Count),
+            trie_insert(Memo, Key, Count)
+        )
+    ;   other_achievers_(Ctx, P, Count)
+    ).
+
+other_achievers_(Ctx, P, Count) :-
+    aggregate_all(count, start_achiever(Ctx, P), FromStart),
+    new_step_count(Ctx, P, Steps),
+    Count is FromStart + Steps.
 
 %   An atom of Start that could support open condition P, without
 %   binding P (steps_having/5 counts the steps that could).
@@ -2186,7 +2589,8 @@ action_effects_memo(Ctx, Relation, A, Es) :-
 %!  resolve_goal(+Kind, +Ctx, +DB, +Goal, +Plan0, -Plan, -New) is nondet.
 %
 %   New says what the refinement added, for threat detection:
-%   link(Link), step(Step, Link) or nothing.
+%   link(Link), step(Step, Link, Waiting) (Waiting: how many of the new
+%   step's open conditions are not fluents) or nothing.
 
 resolve_goal(fluent, Ctx, DB, goal(P, N), Plan0, Plan, New) :-
     Plan0 = plan(As0, Os0, Ls0, Agenda0, DC0),
@@ -2201,9 +2605,10 @@ resolve_goal(fluent, Ctx, DB, goal(P, N), Plan0, Plan, New) :-
         add_order(K, N, Os1, Os),
         Link = cl(K, P, N),
         add_conditions(Ctx, Ps, K, Agenda1, DC0, DC),
+        waiting_count(Ctx, Agenda1, NewWaiting),
         append(Agenda1, Agenda0, Agenda),
         Plan = plan([act(K, A)|As0], Os, [Link|Ls0], Agenda, DC),
-        New = step(K, Link)
+        New = step(K, Link, NewWaiting)
     ;   % an existing step
         member(act(M, A), As0),
         M \== N,
@@ -2230,16 +2635,21 @@ resolve_goal(Kind, Ctx, _DB, goal(C, _), Plan, Plan, nothing) :-
     ).
 
 next_index(As, K) :-
-    (   As == []
-    ->  K = 1
-    ;   maplist([act(I, _), I]>>true, As, Is),
-        max_list(Is, Max),
-        K is Max + 1
-    ).
+    foldl(larger_index, As, 0, Max),
+    K is Max + 1.
 
+larger_index(act(I, _), M0, M) :-
+    M is max(M0, I).
+
+%   Ps: the preconditions of A, each clause's in turn; an action with no
+%   clause is an error (checked when there is no answer: an action with
+%   answers has a clause).
 step_preconditions(Domain, A, Ps) :-
-    must_have_preconditions(Domain, A),
-    Domain:preconditions(A, Ps).
+    (   Domain:preconditions(A, Ps)
+    *-> true
+    ;   must_have_preconditions(Domain, A),
+        fail
+    ).
 
 must_have_preconditions(Domain, A) :-
     (   \+ \+ clause(Domain:preconditions(A, _), _)
@@ -2287,34 +2697,39 @@ check_constraints([C|Cs0], Cs) :-
     add_constraint(C, Cs1, Cs),
     check_constraints(Cs0, Cs1).
 
-%!  propagate(+Ctx, +Plan0, -Plan) is nondet.
+%!  propagate(+Ctx, +Plan0, +Waiting0, -Plan, -Waiting) is nondet.
 %
 %   Check the constraints, then prove every waiting static relation or
 %   test that has few enough solutions, branching on them, until none is
-%   left that is cheap.
+%   left that is cheap.  Waiting0 and Waiting count the open conditions
+%   of Plan0 and Plan that are not fluents.
 
-propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), Plan) :-
+propagate(Ctx, plan(As, Os, Ls, Agenda0, DC0), W0, Plan, W) :-
     check_constraints(DC0, DC1),
     eager_solutions_limit(Limit),
-    (   select(goal(C, _), Agenda0, Agenda1),
+    (   W0 > 0,
+        select(goal(C, _), Agenda0, Agenda1),
         classify(Ctx, C, Kind),
         Kind \== fluent,
         condition_solutions(Ctx, Kind, C, Count, Sols),
         Count \== inf,
         Count =< Limit
     ->  member(C, Sols),
-        propagate(Ctx, plan(As, Os, Ls, Agenda1, DC1), Plan)
-    ;   member(act(_, A), As),
+        W1 is W0 - 1,
+        propagate(Ctx, plan(As, Os, Ls, Agenda1, DC1), W1, Plan, W)
+    ;   \+ ground(As),
+        member(act(_, A), As),
         \+ ground(A),
         step_instances(Ctx, A, DC1, Limit, Instances),
         \+ forall(member(I, Instances), I =@= A)
     ->  member(A, Instances),
-        propagate(Ctx, plan(As, Os, Ls, Agenda0, DC1), Plan)
+        propagate(Ctx, plan(As, Os, Ls, Agenda0, DC1), W0, Plan, W)
     ;   \+ ( ctx_prune(Ctx, true),
              member(act(_, A), As),
              no_effect_step(Ctx, A)
            ),
-        Plan = plan(As, Os, Ls, Agenda0, DC1)
+        Plan = plan(As, Os, Ls, Agenda0, DC1),
+        W = W0
     ).
 
 %   A ground step whose every effect leaves a state where it applies as
@@ -2395,12 +2810,12 @@ constrains(Vs, C) :-
 %   of Succ (of Pred) is the set of steps after (before) step I, an
 %   integer with bit J set for step J, so a precedence test is one
 %   arg/3 and one bit test, and adding an ordering with its transitive
-%   closure one pass over the steps.  Both terms have one argument per
-%   step index up to the largest, so the representation is a function
-%   of the ordered set Os: plans whose Os are equal have equal
-%   orderings, and variant_sha1/2 of a plan tells the same plans apart
-%   as it would with Os.  pop_search/5 converts at its ends
-%   (orderings_in/3, orderings_out/2).
+%   closure a step per step whose set changes (add_order/4).  Both terms
+%   have one argument per step index up to the largest, so the
+%   representation is a function of the ordered set Os: plans whose Os
+%   are equal have equal orderings, and a plan's key (plan_key/3) tells
+%   the same plans apart as it would with Os.  pop_search/5 converts at
+%   its ends (orderings_in/3, orderings_out/2).
 
 %!  orderings_in(+As, +Os, -Ord) is det.
 %
@@ -2517,24 +2932,30 @@ add_order(A, B, Ord0, Ord) :-
         arg(B, Succ0, SB0),
         Befores is PA0 \/ (1 << A),
         Afters is SB0 \/ (1 << B),
-        Succ0 =.. [s|S0],
-        Pred0 =.. [p|P0],
-        close_bits(S0, 1, Befores, Afters, S),
-        close_bits(P0, 1, Afters, Befores, P),
-        Succ =.. [s|S],
-        Pred =.. [p|P],
+        close_bits(Succ0, Befores, Afters, Succ),
+        close_bits(Pred0, Afters, Befores, Pred),
         Ord = ord(Succ, Pred)
     ).
 
-%   Every step I in Members gets the steps Bits added to its set.
-close_bits([], _, _, _, []).
-close_bits([B0|Bs0], I, Members, Bits, [B|Bs]) :-
-    (   getbit(Members, I) =:= 1
-    ->  B is B0 \/ Bits
-    ;   B = B0
-    ),
-    I1 is I + 1,
-    close_bits(Bs0, I1, Members, Bits, Bs).
+%   Sets is Sets0 with the steps Bits added to the set of every step
+%   in Members.  Sets is a fresh copy of Sets0, changed in place
+%   (setarg/3) at the members only, so the cost is one copy in C and a
+%   step per member, not a step per step of the plan; Sets0 is left as
+%   it was.
+close_bits(Sets0, Members, Bits, Sets) :-
+    duplicate_term(Sets0, Sets),
+    add_to_members(Members, Sets, Bits).
+
+add_to_members(Members, Sets, Bits) :-
+    (   Members =:= 0
+    ->  true
+    ;   I is lsb(Members),
+        arg(I, Sets, B0),
+        B is B0 \/ Bits,
+        setarg(I, Sets, B),
+        Rest is Members /\ (Members - 1),
+        add_to_members(Rest, Sets, Bits)
+    ).
 
 %   S can come between A and B.
 possibly_between(S, A, B, Os) :-
@@ -2553,25 +2974,77 @@ all_threats(Ctx, plan(As, Os, Ls, Agenda, DC), Threats) :-
                ),
             Threats).
 
-new_threats(_, nothing, _, []).
-new_threats(Ctx, link(L), Plan, Threats) :-
-    findall(T, link_threat(Ctx, Plan, L, T), Threats).
-new_threats(Ctx, step(K, L), Plan, Threats) :-
-    findall(T, link_threat(Ctx, Plan, L, T), Threats1),
+%   The threats to what a refinement added (New, as resolve_goal/7
+%   says) in Plan, Dels the deletes index (plan_effects/3) of the
+%   parent's steps: the steps that threaten the new link, in the order
+%   of the steps, then the links the new step threatens, in the order
+%   of the links.  The same threats in the same order as link_threat/4
+%   and threatens/5 find, but a link's threateners come from the index,
+%   a bit test each, not a look at every step's deletes.
+new_threats(_, nothing, _, _, []).
+new_threats(Ctx, link(L), Plan, Dels, Threats) :-
+    link_threats(Ctx, Plan, Dels, none, L, Threats).
+new_threats(Ctx, step(K, L, _), Plan, Dels, Threats) :-
     Plan = plan(As, Os, Ls, _, _),
     memberchk_step(K, As, Act),
     (   ctx_deletes(Ctx, false)
-    ->  Threats2 = []
-    ;   ground(Act)
-    ->  % the new step's deletes, looked up once for all the links
-        action_effects(Ctx, deletes, Act, Dels),
-        step_threats(Ls, Dels, K, Os, Threats2)
-    ;   findall(threat(K, L1), ( member(L1, Ls),
-                                 threatens(Ctx, Os, K, Act, L1)
-                               ),
-                Threats2)
-    ),
-    append(Threats1, Threats2, Threats).
+    ->  Threats = []
+    ;   link_threats(Ctx, Plan, Dels, act(K, Act), L, Threats1),
+        (   ground(Act)
+        ->  % the new step's deletes, looked up once for all the links
+            action_effects(Ctx, deletes, Act, KDels),
+            step_threats(Ls, KDels, K, Os, Threats2)
+        ;   findall(threat(K, L1), ( member(L1, Ls),
+                                     threatens(Ctx, Os, K, Act, L1)
+                                   ),
+                    Threats2)
+        ),
+        append(Threats1, Threats2, Threats)
+    ).
+
+%   threat(S, L) for each step S of Plan, in order, that may come
+%   between the ends of link L and deletes what unifies with its
+%   fluent, Dels the deletes index of the steps but New (a new step
+%   act(K, Action), or `none`): the steps that delete it, less the
+%   link's ends, the steps before its producer and those after its
+%   consumer (possibly_between/4).
+link_threats(Ctx, plan(As, Ord, _, _, _), eff(Map, Lifted), New, cl(A, P, B), Threats) :-
+    (   ctx_deletes(Ctx, true)
+    ->  effect_step_bits(Ctx, index(deletes, Map, Lifted, Ord), P, Bits0),
+        (   New = act(K, Act),
+            has_effect(Ctx, deletes, Act, P)
+        ->  Bits is Bits0 \/ (1 << K)
+        ;   Bits = Bits0
+        ),
+        Ord = ord(Succ, Pred),
+        end_mask(A, Pred, MA),
+        end_mask(B, Succ, MB),
+        Candidates is Bits /\ \ (MA \/ MB),
+        steps_in_set(As, Candidates, cl(A, P, B), Threats)
+    ;   Threats = []
+    ).
+
+%   Mask: step N and the steps of its set in Sets (its predecessors or
+%   successors); none for start or finish.
+end_mask(N, Sets, Mask) :-
+    (   integer(N)
+    ->  arg(N, Sets, S),
+        Mask is S \/ (1 << N)
+    ;   Mask = 0
+    ).
+
+steps_in_set(As, Set, L, Threats) :-
+    (   Set =:= 0
+    ->  Threats = []
+    ;   As = [act(S, _)|As1],
+        (   getbit(Set, S) =:= 1
+        ->  Threats = [threat(S, L)|Threats1],
+            Set1 is Set /\ \ (1 << S)
+        ;   Threats = Threats1,
+            Set1 = Set
+        ),
+        steps_in_set(As1, Set1, L, Threats1)
+    ).
 
 %   threat(K, Link) for each link of Ls, in order, whose fluent unifies
 %   with one of Dels, the deletes of step K, and that K may come
@@ -2675,7 +3148,7 @@ separate([Act1-Q|Pairs], Act, P, DC0, DC) :-
 %   effects; forward_task/3 fails otherwise.
 
 forward_task(Ctx, Roots, ftask(Ops, Goal, S0, Atoms, Numbers, Goals)) :-
-    Roots = [node(plan([], _, [], Agenda, []), [])],
+    Roots = [node(plan([], _, [], Agenda, []), [], _, _, _)],
     maplist(ground_finish_fluent(Ctx), Agenda, Goals),
     ctx_start(Ctx, Start),
     assoc_to_values(Start, StateLists),

@@ -850,3 +850,258 @@ thread_results(Problems, Expected) :-
                                                    Gen1 == Gen
                                                  ),
                    Problems, Expected)).
+
+% a static relation with more solutions than are proved at once: the
+% slot of go(X) waits in the agenda
+pop_wait:preconditions(go(X), [slot(X), ready]).
+pop_wait:preconditions(prep, []).
+pop_wait:achieves(go(_), done).
+pop_wait:achieves(prep, ready).
+pop_wait:static(slot/1).
+pop_wait:slot(X) :- between(1, 20, X).
+
+%   The structures a search node carries, on small plans checked by hand.
+%   They are internal to pop.pl, so they are called module-qualified.
+
+:- begin_tests(pop_node).
+
+%   Three blocks: c on a, a and b on the table.
+node_state([on(c, a), on(a, table), on(b, table), clear(c), clear(b)]).
+
+node_context(Plan, Ctx) :-
+    node_state(S),
+    pop:make_context(blocks, S, Plan, Ctx).
+
+test(effects_of_steps_by_hand,
+     [Adds, Dels] == [[clear(a)-2, clear(table)-4, on(a, b)-4, on(c, table)-2],
+                      [clear(b)-4, clear(table)-2, on(a, table)-4, on(c, a)-2]]) :-
+    % step 1 moves c from a to the table (bit 2), step 2 a from the
+    % table onto b (bit 4); each atom with the set of its steps
+    P = plan([act(2, move(a, table, b)), act(1, move(c, a, table))], [], [], [], []),
+    node_context(P, Ctx),
+    pop:plan_effects(Ctx, P, effects(eff(Adds, []), eff(Dels, []))).
+
+%   Step 1 moves c from a to the table; on(c, table) is open for finish
+%   and for step 1 itself, on(a, b) for finish.
+ground_fluents_plan(Ctx, Plan, Effects) :-
+    As = [act(1, move(c, a, table))],
+    Agenda = [goal(on(c, table), finish), goal(on(a, b), finish), goal(on(c, table), 1)],
+    node_context(plan(As, [], [], Agenda, []), Ctx),
+    pop:orderings_in(As, [], Ord),
+    Plan = plan(As, Ord, [], Agenda, []),
+    pop:plan_effects(Ctx, Plan, Effects).
+
+test(h_of_ground_steps_in_one_pass, Hs == [3, 3, 4]) :-
+    % on(c, table) for finish: step 1 supplies it, 0; for step 1: no
+    % other step, its h_add 1 (move(c, a, table)); on(a, b): 2 (clear(a)
+    % 1, then the move); add counts the first on(c, table) too
+    ground_fluents_plan(Ctx, Plan, Effects),
+    Plan = plan(_, ord(Succ, _), _, Agenda, _),
+    Effects = effects(eff(Map, []), _),
+    pop:ctx_relaxed(Ctx, h(Costs, _, _, _)),
+    pop:ground_fluents_h(Agenda, addr, Ctx, Costs, Map, Succ, 0, H1),
+    pop:any_plan_h(Ctx, addr, Plan, Effects, 0, H2),
+    pop:plan_h(Ctx, add, node(Plan, [], Effects, 0, _), H3),
+    Hs = [H1, H2, H3].
+
+test(lcfr_costs_of_fluents_by_hand, Costs == [3-1, 2-2, 2-3]) :-
+    % on(c, table): the moves of c from a and from b, and for finish
+    % step 1; on(a, b): the moves of a from the table and from c
+    ground_fluents_plan(Ctx, Plan, Effects),
+    Plan = plan(_, _, _, Agenda, _),
+    pop:effects_index(achieves, Effects, Plan, Adders),
+    pop:fluent_flaw_costs(Agenda, 1, Ctx, Adders, Costs),
+    findall(C-I, ( nth1(I, Agenda, goal(P, N)),
+                   pop:flaw_cost(Ctx, 0, Adders, P, N, C)
+                 ),
+            General),
+    assertion(Costs == General).
+
+test(one_pass_costs_agree_with_the_general_ones) :-
+    % the Sussman anomaly, three levels: at every node of ground steps
+    % and fluents, h_add, ADDR and the LCFR costs in one pass are those
+    % of the general case
+    node_state(S),
+    initial_plan([on(a, b), on(b, c)], P0),
+    pop:make_context(blocks, S, P0, Ctx),
+    pop:search_config([heuristic(addr), flaw_order(lcfr)], Cfg),
+    once(pop:root_node(Ctx, P0, 10, Root)),
+    foldl(expanded_level(Ctx, Cfg), [1, 2, 3], [Root], Last),
+    assertion(Last \== []),
+    findall(Node, ( member(Node, [Root|Last]),
+                    Node = node(plan(As, _, _, _, _), _, effects(eff(_, []), _), 0, _),
+                    ground(As)
+                  ),
+            Nodes),
+    assertion(Nodes \== []),
+    forall(member(node(Plan, _, Effects, 0, _), Nodes),
+           (   Plan = plan(_, ord(Succ, _), _, Agenda, _),
+               Effects = effects(eff(Map, []), _),
+               pop:ctx_relaxed(Ctx, h(Costs, _, _, _)),
+               forall(member(Heur, [add, addr]),
+                      (   pop:ground_fluents_h(Agenda, Heur, Ctx, Costs, Map, Succ, 0, H)
+                      ->  assertion(pop:any_plan_h(Ctx, Heur, Plan, Effects, 0, H))
+                      ;   assertion(\+ pop:any_plan_h(Ctx, Heur, Plan, Effects, 0, _))
+                      )),
+               pop:effects_index(achieves, Effects, Plan, Adders),
+               pop:fluent_flaw_costs(Agenda, 1, Ctx, Adders, LCosts),
+               findall(C-I, ( nth1(I, Agenda, goal(P, N)),
+                              pop:flaw_cost(Ctx, 0, Adders, P, N, C)
+                            ),
+                       General),
+               assertion(LCosts == General)
+           )).
+
+test(effects_of_a_new_step_merged_into_the_parents) :-
+    % the index of a child, its parent's with the new step merged in,
+    % is the index built from the child's plan; a lifted step is kept
+    % apart and found by its effects; steps 1 and 3 both clear a
+    P1 = plan([act(1, move(c, a, table))], [], [], [], []),
+    P3 = plan([act(3, move(b, a, c)), act(2, move(_, _, a)), act(1, move(c, a, table))],
+              [], [], [], []),
+    node_context(P3, Ctx),
+    pop:plan_effects(Ctx, P1, E1),
+    pop:plan_step_effects(Ctx, 2, P3, E1, E2),
+    pop:plan_step_effects(Ctx, 3, P3, E2, E3),
+    pop:plan_effects(Ctx, P3, Scratch),
+    assertion(E3 =@= Scratch),
+    E3 = effects(eff(Adds, Lifted), _),
+    assertion(Adds == [clear(a)-10, on(b, c)-8, on(c, table)-2]),
+    assertion(Lifted = [e(2, move(_, _, a))]),
+    pop:orderings_in([act(1, x), act(2, y), act(3, z)], [], Ord),
+    pop:effects_index(achieves, E3, plan([], Ord, [], [], []), Index),
+    pop:effect_step_bits(Ctx, Index, on(_, a), Bits),
+    assertion(Bits == 4).
+
+test(waiting_conditions_counted_in_each_child, Ws == [0, [1], [1]]) :-
+    % done is a fluent; go(X) brings slot(X), whose 20 solutions are too
+    % many to prove at once, and ready: one waits; prep, for ready,
+    % brings none
+    initial_plan([done], P0),
+    pop:make_context(pop_wait, [], P0, Ctx),
+    pop:search_config([], Cfg),
+    once(pop:root_node(Ctx, P0, 10, Root)),
+    Root = node(_, _, _, W0, _),
+    findall(N1, pop:refine(Ctx, 10, Cfg, Root, N1), Level1),
+    findall(N2, ( member(N1, Level1),
+                  pop:refine(Ctx, 10, Cfg, N1, N2)
+                ),
+            Level2),
+    forall(member(node(plan(_, _, _, Agenda, _), _, _, W, _), [Root|Level1]),
+           (   pop:waiting_count(Ctx, Agenda, Count),
+               assertion(W == Count)
+           )),
+    maplist([node(_, _, _, W, _), W]>>true, Level1, Ws1),
+    maplist([node(_, _, _, W, _), W]>>true, Level2, Ws2),
+    sort(Ws2, Ws2Set),
+    Ws = [W0, Ws1, Ws2Set].
+
+test(children_of_a_ground_parent_share_its_lists) :-
+    % the Sussman anomaly, and a plan of pop_threats whose kill steps
+    % threaten the links for use's conditions, three levels: expand/5,
+    % which copies only what a child adds, gives the children refine/5
+    % gives, in order; a child's steps are its parent's, or a new step
+    % in front of them: the very term
+    node_state(S),
+    initial_plan([on(a, b), on(b, c)], Sussman),
+    Kills = plan([act(3, kill_m), act(2, kill_r), act(1, use)], [],
+                 [cl(1, g, finish), cl(2, k1, finish), cl(3, k2, finish)],
+                 [goal(r, 1), goal(m, 1)], []),
+    forall(member(Domain-State-P0, [blocks-S-Sussman, pop_threats-[r]-Kills]),
+           (   pop:make_context(Domain, State, P0, Ctx),
+               pop:search_config([], Cfg),
+               once(pop:root_node(Ctx, P0, 10, Root)),
+               foldl(expanded_level(Ctx, Cfg), [1, 2, 3], [Root], Last),
+               assertion(Last \== []),
+               pop:expand(Ctx, 10, Cfg, Root, Children),
+               Root = node(plan(As0, _, _, _, _), _, _, _, _),
+               forall(member(node(plan(As, _, _, _, _), _, _, _, _), Children),
+                      assertion(( same_term(As, As0)
+                                ; As = [_|Tail],
+                                  same_term(Tail, As0)
+                                )))
+           )).
+
+test(threats_to_a_new_link_from_the_deletes_index, Ts == [[threat(4, L), threat(2, L)], []]) :-
+    % steps 2 and 4 delete r, 3 does not: both threaten start -> r -> 1
+    % while unordered; with use (1) before both, neither does
+    L = cl(start, r, 1),
+    Steps = [act(4, kill_r), act(3, kill_m), act(2, kill_r), act(1, use)],
+    findall(T, ( member(Os, [[], [1 < 2, 1 < 4]]),
+                 P = plan(Steps, Os, [L], [], []),
+                 pop:make_context(pop_threats, [r], P, Ctx),
+                 pop:orderings_in(Steps, Os, Ord),
+                 Plan = plan(Steps, Ord, [L], [], []),
+                 pop:plan_effects(Ctx, Plan, effects(_, Dels)),
+                 pop:new_threats(Ctx, link(L), Plan, Dels, T),
+                 findall(T1, pop:link_threat(Ctx, Plan, L, T1), Scan),
+                 assertion(T == Scan)
+               ),
+            Ts).
+
+test(digit_key_by_hand) :-
+    % terms are numbered as first met, from each list's end: use 1,
+    % kill_r 2, g 3, r 4, m 5; a digit is the number above the step
+    % indices (20 bits each, start and finish 0); the head is the lowest
+    Steps = [act(2, kill_r), act(1, use)],
+    P = plan(Steps, [], [cl(start, r, 1), cl(1, g, finish)], [goal(m, 1)], []),
+    pop:make_context(pop_threats, [r], P, Ctx),
+    pop:orderings_in(Steps, [], Ord),
+    pop:plan_key(Ctx, plan(Steps, Ord, [cl(start, r, 1), cl(1, g, finish)], [goal(m, 1)], []),
+                 keys(HAs, HLs, HAg, Succ)),
+    % (<< is also pop's static-relation operator: parenthesised)
+    assertion(HAs =:= ((2 << 20) \/ 2) \/ (((1 << 20) \/ 1) << 48)),
+    assertion(HLs =:= ((4 << 40) \/ 1) \/ (((3 << 40) \/ (1 << 20)) << 68)),
+    assertion(HAg =:= (5 << 20) \/ 1),
+    assertion(Succ == s(0, 0)),
+    % 0 stands for start as a producer, finish as a consumer, nothing
+    % else: a link into start gets the SHA1 key
+    pop:plan_key(Ctx, plan(Steps, Ord, [cl(1, g, start)], [], []), Other),
+    assertion(atom(Other)).
+
+test(keys_tell_plans_apart_up_to_renaming) :-
+    % ground plans: digit keys, equal for an equal plan, different when a
+    % step index, a link's order or a goal differs; plans with variables:
+    % SHA1 keys, equal for a renaming, different for another plan
+    P1 = plan([act(2, kill_r), act(1, use)], [], [cl(start, r, 1), cl(1, g, finish)],
+              [goal(m, 1)], []),
+    Others = [plan([act(3, kill_r), act(1, use)], [], [cl(start, r, 1), cl(1, g, finish)],
+                   [goal(m, 1)], []),
+              plan([act(2, kill_r), act(1, use)], [], [cl(1, g, finish), cl(start, r, 1)],
+                   [goal(m, 1)], []),
+              plan([act(2, kill_r), act(1, use)], [], [cl(start, r, 1), cl(1, g, finish)],
+                   [goal(m, finish)], [])],
+    pop:make_context(pop_threats, [r], P1, Ctx),
+    maplist(node_key(Ctx), [P1, P1|Others], [K1, K1Again|OtherKeys]),
+    assertion(K1 = keys(_, _, _, _)),
+    assertion(K1 == K1Again),
+    forall(member(K, OtherKeys), assertion(K \== K1)),
+    sort(OtherKeys, Distinct),
+    assertion(length(Distinct, 3)),
+    L1 = plan([act(1, move(X, Y, table))], [], [cl(1, on(X, table), finish)],
+              [goal(on(X, Y), 1)], [X \= Y]),
+    copy_term(L1, L2),
+    L3 = plan([act(1, move(X, X, table))], [], [cl(1, on(X, table), finish)],
+              [goal(on(X, X), 1)], []),
+    node_context(L1, BCtx),
+    maplist(node_key(BCtx), [L1, L2, L3], [S1, S2, S3]),
+    assertion(atom(S1)),
+    assertion(S1 == S2),
+    assertion(S1 \== S3).
+
+:- end_tests(pop_node).
+
+node_key(Ctx, plan(As, Os, Ls, Agenda, DC), Key) :-
+    pop:orderings_in(As, Os, Ord),
+    pop:plan_key(Ctx, plan(As, Ord, Ls, Agenda, DC), Key).
+
+%   Level: the children of the nodes of Level0, each node's the same
+%   from expand/5 as from refine/5.
+expanded_level(Ctx, Cfg, _, Level0, Level) :-
+    foldl(expanded_node(Ctx, Cfg), Level0, [], Level).
+
+expanded_node(Ctx, Cfg, Node, Ns0, Ns) :-
+    pop:expand(Ctx, 10, Cfg, Node, Children),
+    findall(C, pop:refine(Ctx, 10, Cfg, Node, C), Copies),
+    assertion(Children =@= Copies),
+    append(Ns0, Children, Ns).
