@@ -214,6 +214,14 @@ VHPOP, 2003, has them all):
     gives the portfolio bin/cpop plan uses for PDDL.
 */
 
+%   Arithmetic (is/2, the comparisons) compiled to virtual-machine
+%   instructions, not calls: the search does it at every step of its
+%   bit sets and keys, a tenth of its time as calls.  The flag holds
+%   for this file only; it also compiles debug/3 away, so search/8,
+%   which has the search trace (debug topic cpop(search)), is compiled
+%   without it.
+:- set_prolog_flag(optimise, true).
+
 :- meta_predicate
     plan(:, +, +, -),
     plan(:, +, +, -, +),
@@ -2167,6 +2175,8 @@ term_number(Ctx, T, N) :-
         trie_insert(Memo, '$pop_number'(T), N)
     ).
 
+:- set_prolog_flag(optimise, false).
+
 search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
     Limits = limits(DB, _, _, _),
     Counts0 = counts(Expanded0, Generated0),
@@ -2196,6 +2206,8 @@ search(Heap0, Seq0, Ctx, Cfg, Limits, Seen, Counts0, Outcome) :-
                    counts(Expanded, Generated), Outcome)
         )
     ).
+
+:- set_prolog_flag(optimise, true).
 
 %   The search of a run stops here, with Outcome: its open list Open
 %   is empty (Empty is true), or a limit of Limits is reached.

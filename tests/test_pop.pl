@@ -159,6 +159,14 @@ solves(D, State, Goals, Plan) :-
     executes(D, State, Steps, Final),
     forall(member(G, Goals), memberchk(G, Final)).
 
+%   The search's trace (debug topic cpop(search)), caught here: the
+%   number of each plan expanded.
+:- multifile prolog:debug_print_hook/3.
+:- dynamic traced_expansion/1.
+
+prolog:debug_print_hook(cpop(search), 'expanded ~d: ~p, ~d children', _:[N|_]) :-
+    assertz(traced_expansion(N)).
+
 :- begin_tests(pop).
 
 test(sussman_anomaly, Len == 3) :-
@@ -323,6 +331,19 @@ test(exhausted, Why == exhausted) :-
     initial_plan([on(a, b)], P0),
     pop_search(blocks, [on(a, table), on(b, table), clear(a)], P0, no_plan(Why, _),
                [depth(3)]).
+
+test(search_trace_as_debug_messages, Ns == [1, 2, 3, 4]) :-
+    % pop.pl compiles its arithmetic optimised, which would compile
+    % debug/3 away; the trace stays: a message for each plan refined,
+    % not for the fifth, the plan found
+    initial_plan([on(a, b)], P0),
+    retractall(user:traced_expansion(_)),
+    setup_call_cleanup(
+        debug(cpop(search)),
+        pop_search(blocks, [on(a, table), on(b, table), clear(a), clear(b)], P0,
+                   plan(_, stats(5, _, _)), [depth(4)]),
+        nodebug(cpop(search))),
+    findall(N, retract(user:traced_expansion(N)), Ns).
 
 test(error_no_preconditions, error(existence_error(preconditions, pop_broken:orphan))) :-
     plan(pop_broken, [], [g], _).
