@@ -2242,6 +2242,10 @@ live_threats(Plan, Ctx, Threats0, Threats) :-
 
 refine(Ctx, DB, Cfg, Node, Child) :-
     choose_flaw(Cfg, Ctx, Node, Flaw),
+    flaw_child(Ctx, DB, Flaw, Node, Child).
+
+%   Child: Node with Flaw resolved, its effect index and key worked out.
+flaw_child(Ctx, DB, Flaw, Node, Child) :-
     resolve_flaw(Flaw, Ctx, DB, Node, Child0, Added),
     child_effects(Ctx, Node, Added, Child0, Child1),
     keyed_child(Ctx, Child1, Child).
@@ -2266,11 +2270,7 @@ expand(Ctx, DB, Cfg, Node, Children) :-
                        ),
                 Deltas),
         maplist(delta_child(Ctx, Flaw, Node), Deltas, Children)
-    ;   findall(Child, ( resolve_flaw(Flaw, Ctx, DB, Node, Child0, Added),
-                         child_effects(Ctx, Node, Added, Child0, Child1),
-                         keyed_child(Ctx, Child1, Child)
-                       ),
-                Children)
+    ;   findall(Child, flaw_child(Ctx, DB, Flaw, Node, Child), Children)
     ).
 
 keyed_child(Ctx, node(Plan, Threats, Effects, W, _), node(Plan, Threats, Effects, W, Key)) :-
